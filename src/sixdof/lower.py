@@ -121,6 +121,7 @@ def _simulation_scalars(sc: Scenario, s: np.ndarray) -> None:
     s[L.MAX_STEP] = sim.max_step_s
     s[L.OUTPUT_INTERVAL] = sim.output_interval_s
     s[L.INTEGRATOR] = _INTEGRATORS[sim.integrator]
+    s[L.NON_ROLLING] = 1.0 if sim.integration_axes == "non_rolling" else 0.0
     s[L.STOP_AT_IMPACT] = 1.0 if sim.stop_at_impact else 0.0
     s[L.RECORD] = 1.0
     s[L.RAIL_LENGTH] = sc.launch.rail_length_m

@@ -93,20 +93,28 @@ def test_reference_is_converged(reference):
     assert max(errors.values()) < 1e-9, errors
 
 
+@pytest.mark.parametrize("axes", ["non_rolling", "body"])
 @pytest.mark.parametrize(("integrator", "order"), [("bs3", 3.0), ("rk4", 4.0)])
-def test_fixed_step_observed_order(reference, integrator, order):
-    """Halving dt from 0.02 to 0.0025 s divides the error by 2^p: the observed order
-    log2(e(dt)/e(dt/2)) of every state group (position, velocity, rates, quaternion) is
-    within +-0.2 of p = 3 (Bogacki-Shampine) and p = 4 (classical RK4). (The measured
-    values are 2.9-3.03 and 3.97-4.004; +-0.2 leaves room for the pre-asymptotic
-    coarsest pair.)"""
-    errors = [_errors(reference, {"integrator": integrator, "dt_s": dt}) for dt in DTS]
+def test_fixed_step_observed_order(reference, integrator, order, axes):
+    """Halving dt from 0.02 to 0.0025 s divides the error by 2^p, in either integration
+    axes: the observed order log2(e(dt)/e(dt/2)) of every state group (position, velocity,
+    rates, quaternion) tends to p = 3 (Bogacki-Shampine) and p = 4 (classical RK4).
+
+    e(h) = C h^p (1 + O(h)), so the observed order of a pair is p + O(h): the finest pair
+    must be within +-0.1 of p, every pair within +-0.25. Measured: body axes 2.89-3.03 and
+    3.97-4.004 (finest 2.99-3.008, 3.993-4.002); non-rolling axes 2.85-3.21 and 3.93-4.22
+    (finest 2.97-3.07, 3.986-4.069), whose errors are 10-1500 times smaller (the spin
+    need not be resolved) and approach p from further out."""
+    errors = [
+        _errors(reference, {"integrator": integrator, "dt_s": dt, "integration_axes": axes})
+        for dt in DTS
+    ]
     for group in GROUPS:
         e = np.array([err[group] for err in errors])
         observed = np.log2(e[:-1] / e[1:])
-        assert np.all(np.abs(observed - order) < 0.2), (
-            f"{integrator} {group}: errors {e}, observed orders {observed}"
-        )
+        message = f"{integrator} {axes} {group}: errors {e}, observed orders {observed}"
+        assert abs(observed[-1] - order) < 0.1, message
+        assert np.all(np.abs(observed - order) < 0.25), message
 
 
 def test_adaptive_error_decreases_with_rtol(reference):

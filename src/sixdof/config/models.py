@@ -358,9 +358,15 @@ class SimulationConfig(StrictModel):
     ``bs3`` (Bogacki-Shampine 3, the seed's method) and ``rk4`` use the fixed ``dt_s``.
     The flight stops at ground impact (altitude ``ground_altitude_m``, by default the
     launch altitude) or at ``max_time_s``.
+
+    ``integration_axes``: the state is integrated in ``non_rolling`` axes (x along the
+    body axis, not turning about it), which lets the step grow past the spin period, or
+    in ``body`` axes as the seed writes it. The equations and results are the same to
+    within the integrator's error (``sixdof.core.axes``).
     """
 
     integrator: Literal["adaptive", "bs3", "rk4"] = "adaptive"
+    integration_axes: Literal["non_rolling", "body"] = "non_rolling"
     dt_s: PositiveFloat = 1e-4
     rtol: PositiveFloat = 3e-5
     atol: PositiveFloat = 3e-5

@@ -12,10 +12,10 @@ import math
 
 from sixdof.core import layout as L
 from sixdof.core.aero import aerodynamic_loads
+from sixdof.core.axes import body_kinematics, integration_rates, rotating_derivative
 from sixdof.core.atmosphere import atmosphere_from_table, atmosphere_seed
 from sixdof.core.constants import EARTH_RATE
 from sixdof.core.frames import (
-    dcm_from_quaternion,
     ecef_from_eci,
     geodetic_from_ecef,
     ned_from_ecef,
@@ -128,14 +128,13 @@ def rigid_body_acceleration(v_b, rate, force, moment, mass, r_c, inertia_cg, ine
 
 @jit
 def flight_derivative(t, y, mode, coasting, P, dydt, aux, coeff):
-    """dy/dt of the 13-element state (``core.layout``) at time t; fills aux with the
-    quantities met on the way (atmosphere, incidence, loads). ``mode`` is MODE_RAIL or
-    MODE_FREE; ``coasting`` selects the motor-off base drag (delta_eng of eq. 33)."""
+    """dy/dt of the state (``core.layout``) at time t; fills aux with the quantities met
+    on the way (atmosphere, incidence, loads). ``mode`` is MODE_RAIL or MODE_FREE;
+    ``coasting`` selects the motor-off base drag (delta_eng of eq. 33). The equations are
+    evaluated in body axes and their rates turned into the integration axes (``core.axes``)."""
     s = P
-    lam = dcm_from_quaternion(y[9], y[10], y[11], y[12])
+    lam, v_b, rate, c, sn = body_kinematics(y)
     r = (y[0], y[1], y[2])
-    v_b = (y[3], y[4], y[5])
-    rate = (y[6], y[7], y[8])
     thrust, mass, mass_rate, cg, cg_rate, inertia_cg, inertia_cg_rate = mass_properties(t, P)
     origin = s[L.BODY_ORIGIN]
     r_c = (cg - origin, 0.0, 0.0)
@@ -168,11 +167,15 @@ def flight_derivative(t, y, mode, coasting, P, dydt, aux, coeff):
             inertia_cg_rate,
         )
     r_dot = matvec(lam, v_b)  # eq. 19
+    phi_dot, axes_rate = integration_rates(y, rate, P)
+    v_dot = rotating_derivative(c, sn, phi_dot, v_b, v_dot)
+    rate_dot = rotating_derivative(c, sn, phi_dot, rate, rate_dot)
     for i in range(3):
         dydt[L.POS + i] = r_dot[i]
         dydt[L.VEL + i] = v_dot[i]
         dydt[L.RATE + i] = rate_dot[i]
-    quaternion_rate(y, rate[0], rate[1], rate[2], dydt)
+    quaternion_rate(y, axes_rate[0], axes_rate[1], axes_rate[2], dydt)  # eq. 14
+    dydt[L.ROLL] = phi_dot
     m_aero_cg = sub(m_aero, cross(r_c, f_aero))
     for i in range(3):
         aux[L.A_FA + i] = f_aero[i]
@@ -187,14 +190,12 @@ def event_values(t, y, P):
     """(altitude of the CG above the ground m, upward Earth-relative speed m/s, distance
     travelled along the rail minus its length m) for event location."""
     s = P
-    lam = dcm_from_quaternion(y[9], y[10], y[11], y[12])
+    lam, v_b, rate = body_kinematics(y)[:3]
     r = (y[0], y[1], y[2])
     cg, cg_rate = mass_properties(t, P)[3:5]
     r_c = (cg - s[L.BODY_ORIGIN], 0.0, 0.0)
     # velocity of the CG: the origin's, its rotation about it, and its travel in the body
-    v_i = matvec(
-        lam, add(add((y[3], y[4], y[5]), cross((y[6], y[7], y[8]), r_c)), (cg_rate, 0.0, 0.0))
-    )
+    v_i = matvec(lam, add(add(v_b, cross(rate, r_c)), (cg_rate, 0.0, 0.0)))
     r_cg = add(r, matvec(lam, r_c))
     if s[L.EARTH] == L.EARTH_FLAT:
         alt = s[L.LAUNCH_ALT] - r_cg[2]

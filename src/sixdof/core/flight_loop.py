@@ -15,8 +15,9 @@ import math
 import numpy as np
 
 from sixdof.core import layout as L
+from sixdof.core.axes import wrap_roll
 from sixdof.core.dynamics import event_values, flight_derivative
-from sixdof.core.integrators import hermite, take_step
+from sixdof.core.integrators import interpolate, take_step
 from sixdof.core.jit import jit, jit_inline
 from sixdof.core.outputs import N_OUTPUTS, output_row
 
@@ -57,9 +58,9 @@ def after(t):
 
 
 @jit
-def _find_crossing(kind, t, y0, f0, y1, f1, h, P, ytmp):
+def _find_crossing(kind, method, t, y0, f0, y1, f1, work, h, P, ytmp):
     """Fraction theta in (0, 1] of the step where event ``kind`` crosses zero
-    (Illinois false position on the Hermite interpolant, |dt| < 1e-10 s)."""
+    (Illinois false position on the step's interpolant, |dt| < 1e-10 s)."""
     lo, hi = 0.0, 1.0
     g_lo = event_values(t, y0, P)[kind]
     g_hi = event_values(t + h, y1, P)[kind]
@@ -70,7 +71,7 @@ def _find_crossing(kind, t, y0, f0, y1, f1, h, P, ytmp):
         mid = (lo * g_hi - hi * g_lo) / (g_hi - g_lo) if g_hi != g_lo else 0.5 * (lo + hi)
         if not lo < mid < hi:
             mid = 0.5 * (lo + hi)
-        hermite(y0, f0, y1, f1, h, mid, ytmp)
+        interpolate(method, y0, f0, y1, f1, work, h, mid, ytmp)
         g_mid = event_values(t + mid * h, ytmp, P)[kind]
         if (g_mid > 0.0) == (g_lo > 0.0):
             lo, g_lo = mid, g_mid
@@ -144,10 +145,10 @@ def _controlled_step(err, h_try, h_wanted, landing, max_step):
 
 
 @jit
-def _locate(kind, t, y, f, y1, f1, h, P, ytmp):
+def _locate(kind, method, t, y, f, y1, f1, work, h, P, ytmp):
     """Time of event ``kind`` inside the step, with the interpolated state in ytmp."""
-    theta = _find_crossing(kind, t, y, f, y1, f1, h, P, ytmp)
-    hermite(y, f, y1, f1, h, theta, ytmp)
+    theta = _find_crossing(kind, method, t, y, f, y1, f1, work, h, P, ytmp)
+    interpolate(method, y, f, y1, f1, work, h, theta, ytmp)
     return t + theta * h
 
 
@@ -164,7 +165,9 @@ def _sample(
     f,
     y1,
     f1,
+    work,
     h,
+    method,
     mode,
     coasting,
     P,
@@ -176,7 +179,7 @@ def _sample(
     """Record the output samples that fall in (t, t_end] of the step from t, size h."""
     while t_start + k_out * interval <= t_end + 1e-12:
         t_out = t_start + k_out * interval
-        hermite(y, f, y1, f1, h, (t_out - t) / h, ytmp)
+        interpolate(method, y, f, y1, f1, work, h, (t_out - t) / h, ytmp)
         rows = _grow(rows, n_rows)
         _record(t_out, ytmp, mode, coasting, P, aux, coeff, scratch, rows[n_rows])
         n_rows += 1
@@ -251,7 +254,7 @@ def fly_one(P, y_start, t_start):
         _update_stats(stats, aux)
         g_new = event_values(t + h_try, y1, P)
         if mode == L.MODE_RAIL and g_new[2] >= 0.0:  # retake the step to end at rail exit
-            h_try *= _find_crossing(2, t, y, f, y1, f1, h_try, P, ytmp)
+            h_try *= _find_crossing(2, method, t, y, f, y1, f1, work, h_try, P, ytmp)
             take_step(
                 method, t, y, h_try, f, mode, coasting, P, y1, f1, work, aux, coeff, rtol, atol
             )
@@ -260,10 +263,10 @@ def fly_one(P, y_start, t_start):
         t_end = t + h_try
         ended = armed and g_new[0] <= 0.0 and s[L.STOP_AT_IMPACT] != 0.0
         if ended:
-            t_end = _locate(0, t, y, f, y1, f1, h_try, P, ytmp)
+            t_end = _locate(0, method, t, y, f, y1, f1, work, h_try, P, ytmp)
             _record(t_end, ytmp, mode, coasting, P, aux, coeff, scratch, events[EV_IMPACT])
         if not apogee_done and mode == L.MODE_FREE and g_prev[1] > 0.0 and g_new[1] <= 0.0:
-            t_top = _locate(1, t, y, f, y1, f1, h_try, P, ytmp)
+            t_top = _locate(1, method, t, y, f, y1, f1, work, h_try, P, ytmp)
             if t_top <= t_end:
                 _record(t_top, ytmp, mode, coasting, P, aux, coeff, scratch, events[EV_APOGEE])
                 apogee_done = True
@@ -280,7 +283,9 @@ def fly_one(P, y_start, t_start):
                 f,
                 y1,
                 f1,
+                work,
                 h_try,
+                method,
                 mode,
                 coasting,
                 P,
@@ -297,6 +302,7 @@ def fly_one(P, y_start, t_start):
         t += h_try
         _copy(y1, y)
         _copy(f1, f)
+        wrap_roll(y)
         stats[ST_STEPS] += 1
         g_prev = g_new
         armed = armed or (mode == L.MODE_FREE and g_new[0] > ARM_HEIGHT_M)

@@ -60,4 +60,5 @@ def initial_state(P):
         y0[L.RATE + i] = rates[i]
     for i in range(4):
         y0[L.QUAT + i] = q[i]
+    y0[L.ROLL] = 0.0  # the integration axes start as the body axes
     return y0

@@ -37,6 +37,30 @@ DP_E = np.array(
         -1.0 / 40.0,
     ]
 )
+# Shampine (1986), Math. Comp. 46, 135-150: the quartic continuous extension of DP5(4)
+# used by dopri5 (Hairer, Norsett & Wanner 1993, §II.6). Row k: coefficients of theta,
+# theta^2, theta^3, theta^4 in the weight of stage k; at theta = 1 they sum to DP_A[6].
+DP_DENSE = np.array(
+    [
+        [1.0, -8048581381 / 2820520608, 8663915743 / 2820520608, -12715105075 / 11282082432],
+        [0.0, 0.0, 0.0, 0.0],
+        [
+            0.0,
+            131558114200 / 32700410799,
+            -68118460800 / 10900136933,
+            87487479700 / 32700410799,
+        ],
+        [0.0, -1754552775 / 470086768, 14199869525 / 1410260304, -10690763975 / 1880347072],
+        [
+            0.0,
+            127303824393 / 49829197408,
+            -318862633887 / 49829197408,
+            701980252875 / 199316789632,
+        ],
+        [0.0, -282668133 / 205662961, 2019193451 / 616988883, -1453857185 / 822651844],
+        [0.0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423],
+    ]
+)
 # Bogacki & Shampine (1989), Appl. Math. Lett. 2, 321-325.
 BS_C = np.array([0.0, 0.5, 0.75, 1.0])
 BS_A = np.zeros((4, 4))
@@ -169,3 +193,27 @@ def hermite(y0, f0, y1, f1, h, theta, out):
     h11 = t3 - t2
     for i in range(y0.shape[0]):
         out[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
+
+
+@jit
+def interpolate(method, y0, f0, y1, f1, work, h, theta, out):
+    """State at fraction theta of the step just taken (its stages still in ``work``):
+    DP5's quartic continuous extension for the adaptive method, whose error is of the
+    order of the step's own (a cubic Hermite's would dominate it as steps grow); the cubic
+    Hermite interpolant for the fixed-step methods."""
+    if method != 0:
+        hermite(y0, f0, y1, f1, h, theta, out)
+        return
+    t2 = theta * theta
+    powers = (theta, t2, t2 * theta, t2 * t2)
+    weights = np.empty(7)
+    for k in range(7):
+        acc = 0.0
+        for j in range(4):
+            acc += DP_DENSE[k, j] * powers[j]
+        weights[k] = h * acc
+    for i in range(y0.shape[0]):
+        acc = 0.0
+        for k in range(7):
+            acc += weights[k] * work[k, i]
+        out[i] = y0[i] + acc

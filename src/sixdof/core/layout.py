@@ -6,10 +6,14 @@ The state vector (seed 001 eq. 8, 14, 19), all SI:
 0-2         position of the body origin O_b in the inertial frame (flat Earth: the
             navigation frame, x along the launcher azimuth, z down; WGS-84: ECI, which
             coincides with ECEF at t = 0), m
-3-5         U, V, W: inertial velocity of O_b in body axes, m/s
-6-8         P, Q, R: body angular rate relative to inertial space, rad/s
-9-12        e0..e3: quaternion body -> inertial, scalar first
+3-5         U, V, W: inertial velocity of O_b in the integration axes, m/s
+6-8         P, Q, R: body angular rate relative to inertial space, integration axes, rad/s
+9-12        e0..e3: quaternion integration axes -> inertial, scalar first
+13          phi: roll angle of the body about its x axis from the integration axes, rad
 ==========  =========================================================================
+
+The integration axes are the non-rolling axes of ``core.axes`` (x along the body axis,
+not turning about it) unless NON_ROLLING is 0, when they are the body axes and phi = 0.
 
 The delivered impulse that drives the mass properties (seed 001 eq. 43-46) is a function
 of time only: it is integrated exactly from the piecewise-linear thrust curve instead of
@@ -23,11 +27,12 @@ between compiled functions; a tuple of arrays costs reference counting on every 
 
 from __future__ import annotations
 
-N_STATE = 13
+N_STATE = 14
 POS = 0
 VEL = 3
 RATE = 6
 QUAT = 9
+ROLL = 13
 
 
 def _enumerate(names: str) -> dict[str, int]:
@@ -47,7 +52,8 @@ SCALAR_NAMES = (
     "LAUNCH_VNED_0 LAUNCH_VNED_1 LAUNCH_VNED_2 LAUNCH_RATES_0 LAUNCH_RATES_1 LAUNCH_RATES_2 "
     "LAUNCH_RATES_EARTH "
     "RAIL_LENGTH RAIL_DIR_0 RAIL_DIR_1 RAIL_DIR_2 RAIL_ORIGIN_0 RAIL_ORIGIN_1 RAIL_ORIGIN_2 "
-    "GROUND_ALT MAX_TIME DT RTOL ATOL MAX_STEP OUTPUT_INTERVAL INTEGRATOR STOP_AT_IMPACT "
+    "GROUND_ALT MAX_TIME DT RTOL ATOL MAX_STEP OUTPUT_INTERVAL INTEGRATOR NON_ROLLING "
+    "STOP_AT_IMPACT "
     "RECORD ATMOS_H0 ATMOS_DH "
     "OFF_MACH LEN_MACH OFF_ALPHA LEN_ALPHA OFF_BETA LEN_BETA OFF_AERO OFF_AERO_INDEX "
     "LEN_AERO_ACTIVE "
@@ -102,6 +108,7 @@ ATOL = SCALARS["ATOL"]
 MAX_STEP = SCALARS["MAX_STEP"]
 OUTPUT_INTERVAL = SCALARS["OUTPUT_INTERVAL"]
 INTEGRATOR = SCALARS["INTEGRATOR"]
+NON_ROLLING = SCALARS["NON_ROLLING"]  # 1: integrate in non-rolling axes, 0: body axes
 STOP_AT_IMPACT = SCALARS["STOP_AT_IMPACT"]
 RECORD = SCALARS["RECORD"]
 ATMOS_H0 = SCALARS["ATMOS_H0"]

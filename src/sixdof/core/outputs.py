@@ -14,10 +14,10 @@ from __future__ import annotations
 import math
 
 from sixdof.core import layout as L
+from sixdof.core.axes import body_kinematics, body_quaternion
 from sixdof.core.constants import WGS84_A, WGS84_E2
 from sixdof.core.dynamics import earth_rate_vector
 from sixdof.core.frames import (
-    dcm_from_quaternion,
     ecef_from_eci,
     ecef_from_geodetic,
     euler_from_dcm,
@@ -101,12 +101,11 @@ def _kinematics(t, y, P):
     """(nav position, nav velocity, NED velocity, level<-body matrix, lat, lon, alt, ECEF)
     of the centre of mass."""
     s = P
-    lam = dcm_from_quaternion(y[9], y[10], y[11], y[12])
-    rate = (y[6], y[7], y[8])
+    lam, v_b, rate = body_kinematics(y)[:3]
     cg, cg_rate = mass_properties(t, P)[3:5]
     r_c = (cg - s[L.BODY_ORIGIN], 0.0, 0.0)
     r_cg = add((y[0], y[1], y[2]), matvec(lam, r_c))
-    v_cg = matvec(lam, add(add((y[3], y[4], y[5]), cross(rate, r_c)), (cg_rate, 0.0, 0.0)))
+    v_cg = matvec(lam, add(add(v_b, cross(rate, r_c)), (cg_rate, 0.0, 0.0)))
     c_nav_ned = nav_from_ned(s[L.AZIMUTH])
     if s[L.EARTH] == L.EARTH_FLAT:
         alt = s[L.LAUNCH_ALT] - r_cg[2]
@@ -144,8 +143,11 @@ def _kinematics(t, y, P):
 
 @jit
 def output_row(t, y, aux, P, row):
-    """Fill ``row`` (N_OUTPUTS, order of OUTPUT_NAMES) for state y at time t."""
+    """Fill ``row`` (N_OUTPUTS, order of OUTPUT_NAMES) for state y at time t; rates and
+    quaternion are output in body axes whatever the integration axes."""
     pos, vel, ned, c_level_body, lat, lon, alt, ecef = _kinematics(t, y, P)
+    rate = body_kinematics(y)[2]
+    quat = body_quaternion(y)
     yaw, pitch, roll = euler_from_dcm(c_level_body)
     horiz = math.hypot(ned[0], ned[1])
     values = (
@@ -169,9 +171,9 @@ def output_row(t, y, aux, P, row):
         pitch * DEG,
         roll * DEG,
         ((yaw + P[L.AZIMUTH]) * DEG) % 360.0,
-        y[6] * DEG,
-        y[7] * DEG,
-        y[8] * DEG,
+        rate[0] * DEG,
+        rate[1] * DEG,
+        rate[2] * DEG,
         aux[L.A_ALPHA] * DEG,
         aux[L.A_BETA] * DEG,
         aux[L.A_MACH],
@@ -193,10 +195,10 @@ def output_row(t, y, aux, P, row):
         ecef[0],
         ecef[1],
         ecef[2],
-        y[9],
-        y[10],
-        y[11],
-        y[12],
+        quat[0],
+        quat[1],
+        quat[2],
+        quat[3],
     )
     for i in range(len(values)):
         row[i] = values[i]
