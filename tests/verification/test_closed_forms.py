@@ -81,8 +81,9 @@ def test_vacuum_parabola(integrator, settings):
     flight vs the parabola: T = 2 v sin(th)/g, R = v^2 sin(2 th)/g, H = (v sin th)^2/(2 g).
 
     Tolerance: the body does not rotate, so V_b is linear and the position quadratic in t;
-    RK4, BS3 and DP5 are exact on such polynomials and so is the cubic Hermite output
-    interpolant. Only round-off remains: ~N eps |x| = 26 500 steps * 1.1e-16 * 2 km
+    RK4, BS3 and DP5 are exact on such polynomials and so are the output interpolants
+    (cubic Hermite for fixed steps, DP5's quartic continuous extension for adaptive ones).
+    Only round-off remains: ~N eps |x| = 26 500 steps * 1.1e-16 * 2 km
     ~ 6e-9 m for the fixed-step runs -> 1e-7 m; events are located to |dt| < 1e-10 s
     (flight_loop._find_crossing) -> 1e-9 s and v_x * 1e-9 s ~ 1e-7 m.
     """
@@ -142,8 +143,8 @@ def test_tumbling_body_cg_follows_parabola(origin):
     (seed 001 eq. 5-7 with S = m r_C != 0 when the origin is off the CG).
 
     Tolerance: adaptive rtol = atol = 1e-11, ~100 m/s and ~500 m -> local errors
-    ~1e-9 m accumulated over ~300 steps, plus the cubic Hermite interpolation of the rotating
-    body-axis velocity between steps -> 1e-6 m at the samples, 1e-6 s for the impact.
+    ~1e-9 m accumulated over ~300 steps, plus the interpolation of the rotating body's
+    velocity components between steps -> 1e-6 m at the samples, 1e-6 s for the impact.
     """
     tr = _tumbler(origin)
     vz = 100.0 * math.sin(math.radians(45.0))
@@ -191,8 +192,10 @@ ROCKET = {
     },
     "simulation": {"max_time_s": T_END, "stop_at_impact": False, "output_interval_s": 0.01},
 }
-#: Adaptive steps are capped so that the cubic Hermite output interpolation error
-#: (h^4/384 max|v''''|, v'''' = 6 F k^3/m^4 <= 2.5 m/s^5) stays below 1e-8 at the samples.
+#: Adaptive steps are capped so that the output interpolation error stays below 1e-8 at the
+#: samples: a cubic Hermite interpolant errs by h^4/384 max|v''''| (v'''' = 6 F k^3/m^4 <=
+#: 2.5 m/s^5); DP5's quartic continuous extension, used for adaptive steps, is one order
+#: more accurate.
 ROCKET_INTEGRATORS = [
     pytest.param("adaptive", {"rtol": 1e-10, "atol": 1e-10, "max_step_s": 0.01}, id="adaptive"),
     pytest.param("bs3", {"dt_s": 1e-3}, id="bs3-dt1e-3"),

@@ -373,7 +373,7 @@ def test_cg_trajectory_origin_independent_vacuum_constant_mass():
     products, tumbling: the CG track, velocity and attitude must not depend on the origin.
 
     Tolerance: three adaptive runs at rtol 1e-11 on a 10 s flight reaching ~2 km:
-    1e-6 m, 1e-5 m/s (Hermite-interpolated samples), 1e-6 deg.
+    1e-6 m, 1e-5 m/s (interpolated samples), 1e-6 deg.
     """
     raw = _merge(
         ROCKET,

@@ -12,8 +12,8 @@ import math
 
 from sixdof.core import layout as L
 from sixdof.core.aero import aerodynamic_loads
-from sixdof.core.axes import body_kinematics, integration_rates, rotating_derivative
 from sixdof.core.atmosphere import atmosphere_from_table, atmosphere_seed
+from sixdof.core.axes import body_kinematics, integration_rates, rotating_derivative
 from sixdof.core.constants import EARTH_RATE
 from sixdof.core.frames import (
     ecef_from_eci,

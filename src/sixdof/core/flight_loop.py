@@ -1,11 +1,12 @@
 """The compiled time loop: steps, lands on scheduled times, finds events, records output.
 
 Scheduled times (``FlightParams.tstops``: thrust-curve points, burnout) are landed on
-exactly. State events are located on the cubic Hermite interpolant of the step:
-rail exit (the step is retaken to end there, since the dynamics switch), apogee (recorded)
-and ground impact (the flight ends there). Discrete-time parts (sensor samples, guidance,
-thrusters) plug in the same way as tstops: the loop lands on their times and updates
-their state between steps, without leaving compiled code.
+exactly. State events are located on the interpolant of the step
+(``integrators.interpolate``): rail exit (the step is retaken to end there, since the
+dynamics switch), apogee (recorded) and ground impact (the flight ends there).
+Discrete-time parts (sensor samples, guidance, thrusters) plug in the same way as tstops:
+the loop lands on their times and updates their state between steps, without leaving
+compiled code.
 """
 
 from __future__ import annotations

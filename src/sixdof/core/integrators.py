@@ -1,6 +1,6 @@
 """One-step methods on the flight state: RK4, Bogacki-Shampine 3(2) (the seed's fixed-step
-method, seed 001 §2.2), Dormand-Prince 5(4), and the cubic Hermite interpolant used for
-output and event location between steps.
+method, seed 001 §2.2), Dormand-Prince 5(4), and the interpolants between steps used for
+output and event location (DP5's own quartic one, cubic Hermite for the fixed steps).
 
 Every step takes the derivative at the step start ``f0`` and returns the derivative at the
 step end in ``f1`` (first-same-as-last for BS3 and DP5; for RK4 it is the next step's first
