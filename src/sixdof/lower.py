@@ -159,16 +159,15 @@ def aero_table(
     alpha = np.asarray(aero.alpha_deg, dtype=float) * RAD
     beta = np.asarray(aero.beta_deg, dtype=float) * RAD
     shape = (mach.size, alpha.size, beta.size)
-    columns, index = [], []
+    active = []
     for k, name in enumerate(AERO_COEFFICIENTS):
         value = np.asarray(aero.coefficients.get(name, 0.0), dtype=float)
-        if np.any(value != 0.0):
-            columns.append(
-                np.broadcast_to(value.reshape(value.shape + (1,) * (3 - value.ndim)), shape)
-            )
-            index.append(k)
-    table = np.stack(columns, axis=-1) if columns else np.zeros((*shape, 0))
-    return mach, alpha, beta, table, np.asarray(index, dtype=np.int64)
+        if value.any():
+            active.append((k, value.reshape(value.shape + (1,) * (3 - value.ndim))))
+    table = np.empty((*shape, len(active)))
+    for j, (_, value) in enumerate(active):
+        table[..., j] = value  # broadcast over the axes the coefficient lacks
+    return mach, alpha, beta, table, np.array([k for k, _ in active], dtype=np.int64)
 
 
 def wind_table(wind: WindConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -62,8 +62,10 @@ def pack(params: FlightParams) -> np.ndarray:
         (L.OFF_ATMOS, L.LEN_ATMOS, params.atmos_table),
         (L.OFF_TSTOPS, L.LEN_TSTOPS, params.tstops),
     )
-    header = params.scalars.copy()
-    parts = [header]
+    total = params.scalars.size + sum(block.size for _, _, block in blocks)
+    packed = np.empty(total)
+    header = packed[: params.scalars.size]
+    header[:] = params.scalars
     offset = header.size
     for off_index, len_index, block in blocks:
         header[off_index] = offset
@@ -73,6 +75,6 @@ def pack(params: FlightParams) -> np.ndarray:
                 if block.ndim == 2 and off_index in (L.OFF_THRUST, L.OFF_WIND)
                 else block.shape[0]
             )
-        parts.append(np.ascontiguousarray(block, dtype=float).ravel())
+        packed[offset : offset + block.size] = block.ravel()  # one copy (C order)
         offset += block.size
-    return np.concatenate(parts)
+    return packed
