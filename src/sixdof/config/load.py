@@ -98,11 +98,19 @@ def _motor_data(path: Path) -> dict[str, Any]:
     return {"time_s": time_s.tolist(), "thrust_n": thrust_n.tolist()}
 
 
-_TYPE_TAGS = ("float", "int", "str", "bool", "list[", "tuple[", "dict[", "function-")
+# Tags pydantic puts in an error location for the member of a union that failed; they are
+# not keys (a prefix match on "int" would also drop "integrator").
+_TYPE_TAGS = ("float", "int", "str", "bool")
+_TYPE_TAG_PREFIXES = ("list[", "tuple[", "dict[", "function-")
+
+
+def _is_key(part: object) -> bool:
+    text = str(part)
+    return text not in _TYPE_TAGS and not text.startswith(_TYPE_TAG_PREFIXES)
 
 
 def _as_scenario_error(err: Any, path: str | Path | None) -> ScenarioError:
-    loc = [str(p) for p in err["loc"] if not str(p).startswith(_TYPE_TAGS)]
+    loc = [str(p) for p in err["loc"] if _is_key(p)]
     cause = err.get("ctx", {}).get("error")
     if isinstance(cause, FieldProblem):
         key = ".".join([*loc, cause.key])

@@ -50,6 +50,22 @@ def test_unknown_key_is_rejected(tmp_path: Path, rocket_dict: dict[str, Any]) ->
     assert "launch.elevaton_deg = 45.0" in text and "unknown key" in text
 
 
+@pytest.mark.parametrize(
+    ("key", "value", "expected"),
+    [
+        ("integrator", "rk45", "'adaptive', 'bs3' or 'rk4'"),
+        ("integration_axes", "rolling", "'non_rolling' or 'body'"),
+    ],
+)
+def test_choice_keys_are_named_in_full(
+    tmp_path: Path, rocket_dict: dict[str, Any], key: str, value: str, expected: str
+) -> None:
+    """Keys starting like a type name ("int...") keep their place in the message."""
+    rocket_dict["simulation"] = {key: value}
+    text = _message(tmp_path, rocket_dict)
+    assert f"simulation.{key} = '{value}'" in text and expected in text, text
+
+
 def test_missing_key_is_named(tmp_path: Path, rocket_dict: dict[str, Any]) -> None:
     del rocket_dict["vehicle"]["reference_diameter_m"]
     assert "vehicle.reference_diameter_m" in _message(tmp_path, rocket_dict)
