@@ -97,11 +97,10 @@ def _flat_geodetic(north, east, alt, lat0, lon0):
 
 
 @jit
-def _kinematics(t, y, P):
+def _kinematics(t, y, lam, v_b, rate, P):
     """(nav position, nav velocity, NED velocity, level<-body matrix, lat, lon, alt, ECEF)
-    of the centre of mass."""
+    of the centre of mass, from the state and its body-axis Lambda, V_b and Omega."""
     s = P
-    lam, v_b, rate = body_kinematics(y)[:3]
     cg, cg_rate = mass_properties(t, P)[3:5]
     r_c = (cg - s[L.BODY_ORIGIN], 0.0, 0.0)
     r_cg = add((y[0], y[1], y[2]), matvec(lam, r_c))
@@ -145,8 +144,8 @@ def _kinematics(t, y, P):
 def output_row(t, y, aux, P, row):
     """Fill ``row`` (N_OUTPUTS, order of OUTPUT_NAMES) for state y at time t; rates and
     quaternion are output in body axes whatever the integration axes."""
-    pos, vel, ned, c_level_body, lat, lon, alt, ecef = _kinematics(t, y, P)
-    rate = body_kinematics(y)[2]
+    lam, v_b, rate = body_kinematics(y)[:3]
+    pos, vel, ned, c_level_body, lat, lon, alt, ecef = _kinematics(t, y, lam, v_b, rate, P)
     quat = body_quaternion(y)
     yaw, pitch, roll = euler_from_dcm(c_level_body)
     horiz = math.hypot(ned[0], ned[1])
