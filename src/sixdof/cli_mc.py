@@ -92,8 +92,6 @@ def stats(
     """Print the dispersion statistics of a results table as JSON."""
     import pandas as pd
 
-    from sixdof.dispersion.statistics import dispersion_summary
-
     path = results / "results.parquet" if results.is_dir() else results
     if not path.is_file():
         _fail(ScenarioError(path, None, None, "no such results file"))
@@ -101,7 +99,7 @@ def stats(
     if aim is None:
         saved = path.parent / "summary.json"
         aim = tuple(json.loads(saved.read_text())["aim_m"]) if saved.is_file() else (0.0, 0.0)
-    typer.echo(json.dumps(dispersion_summary(frame, aim), indent=2))
+    typer.echo(json.dumps(campaign_statistics(frame, aim), indent=2))
 
 
 @mc_app.command("replay")
@@ -153,16 +151,24 @@ def _toml_ready(data: Any) -> Any:
     return data
 
 
+def campaign_statistics(results: Any, aim: Any) -> dict[str, Any]:
+    """Dispersion statistics (``dispersion.statistics``) and input sensitivities
+    (``dispersion.sensitivity``) of a results table."""
+    from sixdof.dispersion.sensitivity import input_sensitivity
+    from sixdof.dispersion.statistics import dispersion_summary
+
+    return {**dispersion_summary(results, aim), "sensitivity": input_sensitivity(results)}
+
+
 def _finish(prepared: Any, results: Any, out: Path, plots: bool) -> dict[str, Any]:
     from sixdof.dispersion.runner import nominal_impact
-    from sixdof.dispersion.statistics import dispersion_summary
 
     aim = prepared.campaign.aim_m or nominal_impact(prepared)
     results.to_parquet(out / "results.parquet", index=False)
     summary = {
         "campaign": prepared.campaign.name,
         "aim_m": list(aim),
-        **dispersion_summary(results, aim),
+        **campaign_statistics(results, aim),
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     if plots:

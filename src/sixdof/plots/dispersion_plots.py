@@ -28,6 +28,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Ellipse, Patch
 
 from sixdof.dispersion.statistics import ok_impacts, summary_value
+from sixdof.plots.sensitivity_plot import plot_sensitivity
 
 Summary: TypeAlias = Mapping[str, Any]
 
@@ -266,7 +267,8 @@ def write_dispersion_plots(
     aim: Sequence[float] | None,
     out_dir: str | Path,
 ) -> list[Path]:
-    """Write ``impact_map.png`` and ``histograms.png`` (dpi 120) into ``out_dir``.
+    """Write ``impact_map.png``, ``histograms.png`` and, when the summary has a
+    ``sensitivity`` block, ``sensitivity.png`` (dpi 120) into ``out_dir``.
 
     Returns the paths written.  The impact map is skipped when no run has an ok, finite
     impact point; the histograms when neither range nor apogee has data.
@@ -285,6 +287,11 @@ def write_dispersion_plots(
             "histograms",
             any(_finite(ok, col).size for col, _ in HISTOGRAM_COLUMNS),
             lambda: plot_histograms(results),
+        ),
+        (
+            "sensitivity",
+            bool(summary.get("sensitivity")),
+            lambda: plot_sensitivity(summary["sensitivity"]),
         ),
     ]
     for stem, has_data, make in figures:

@@ -44,10 +44,14 @@ def test_run_stats_replay(campaign: Path, tmp_path: Path) -> None:
     summary = json.loads((out / "summary.json").read_text())
     assert summary["runs"] == 6 and summary["cep_m"]["about_aim"]["value"] > 0.0
     assert (out / "impact_map.png").stat().st_size > 1000
+    assert (out / "sensitivity.png").stat().st_size > 1000
+    sampled = {r["input"] for r in summary["sensitivity"]["impact_x_m"]["inputs"]}
+    assert sampled == {"launch.elevation_deg", "vehicle.motor.thrust_n"}
 
     stats = runner.invoke(app, ["mc", "stats", str(out)])
     assert stats.exit_code == 0, stats.output
     assert json.loads(stats.output)["ok"] == 6
+    assert json.loads(stats.output)["sensitivity"] == summary["sensitivity"]
 
     replay_dir = tmp_path / "run4"
     replay = runner.invoke(

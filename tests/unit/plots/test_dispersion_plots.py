@@ -12,12 +12,14 @@ import pytest
 from matplotlib.axes import Axes
 from matplotlib.patches import Circle, Ellipse
 
+from sixdof.dispersion.sensitivity import input_sensitivity
 from sixdof.dispersion.statistics import dispersion_summary
 from sixdof.plots.dispersion_plots import (
     plot_histograms,
     plot_impact_map,
     write_dispersion_plots,
 )
+from sixdof.plots.sensitivity_plot import plot_sensitivity
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 AIM = (9296.54, -7.29)
@@ -73,6 +75,27 @@ def test_writes_both_pngs(tmp_path: Path, table: pd.DataFrame, summary: dict) ->
     assert [p.name for p in paths] == ["impact_map.png", "histograms.png"]
     for path in paths:
         assert_png(path)
+
+
+def test_sensitivity_chart_draws_the_summary_coefficients(tmp_path: Path) -> None:
+    """One bar per input (largest |SRC| on top), lengths read from the summary."""
+    table = campaign(n=200, n_failed=0)
+    rng = np.random.default_rng(5)
+    table["drag_factor"] = rng.normal(1.0, 0.1, len(table))
+    table["wind_scale"] = rng.normal(1.0, 0.1, len(table))
+    table["impact_x_m"] += -2000.0 * (table["drag_factor"] - 1.0)
+    sensitivity = input_sensitivity(table)
+    summary = {**dispersion_summary(table, AIM, n_boot=100), "sensitivity": sensitivity}
+    paths = write_dispersion_plots(table, summary, AIM, tmp_path)
+    assert [p.name for p in paths][-1] == "sensitivity.png"
+    assert_png(paths[-1])
+    fig = plot_sensitivity(sensitivity)
+    range_panel = fig.axes[0]
+    widths = sorted(abs(bar.get_width()) for bar in range_panel.patches)
+    expected = sorted(abs(r["src"]) for r in sensitivity["impact_x_m"]["inputs"])
+    np.testing.assert_allclose(widths, expected)
+    labels = [t.get_text() for t in range_panel.get_yticklabels()]
+    assert labels[-1] == "drag_factor"  # the top bar
 
 
 def test_cep_circles_have_summary_radius_and_centre(table: pd.DataFrame, summary: dict) -> None:
