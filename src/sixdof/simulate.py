@@ -21,6 +21,7 @@ def fly(scenario: Scenario, record: bool = True) -> Trajectory:
         "name": scenario.name,
         "earth": scenario.earth.model,
         "integrator": scenario.simulation.integrator,
+        "integration_axes": scenario.simulation.integration_axes,
         "launch_latitude_deg": scenario.launch.latitude_deg,
         "launch_longitude_deg": scenario.launch.longitude_deg,
         "launch_azimuth_deg": scenario.launch.azimuth_deg,

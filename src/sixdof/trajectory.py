@@ -122,6 +122,7 @@ class Trajectory:
             "burnout": None,
             "rail_exit": None,
             "integrator": self.meta.get("integrator"),
+            "integration_axes": self.meta.get("integration_axes"),
             "steps": int(self.stats[ST_STEPS]),
             "rejected_steps": int(self.stats[ST_REJECTED]),
             "rhs_evaluations": int(self.stats[ST_EVALS]),

@@ -85,8 +85,9 @@ def rotating_derivative(c, s, phi_dot, x_b, x_dot_b):
 
 @jit_inline
 def wrap_roll(z):
-    """Keep phi in [-pi, pi] between steps (the body state is unchanged), so its error
-    is scaled like the other angles'."""
-    turns = math.floor(z[L.ROLL] / (2.0 * math.pi) + 0.5)
+    """Keep phi in [-2 pi, 2 pi] between steps, so its error is scaled like the other
+    angles'. The period is 4 pi, not 2 pi: the body quaternion holds phi / 2, and a turn of
+    2 pi would flip its sign (the same rotation, but a jump in the output)."""
+    turns = math.floor(z[L.ROLL] / (4.0 * math.pi) + 0.5)
     if turns != 0.0:
-        z[L.ROLL] -= turns * 2.0 * math.pi
+        z[L.ROLL] -= turns * 4.0 * math.pi

@@ -206,7 +206,7 @@ def event_values(t, y, P):
         c_e_i = ecef_from_eci(t)
         r_e = matvec(c_e_i, r_cg)
         lat, lon, alt = geodetic_from_ecef(r_e)
-        v_e = matvec(c_e_i, sub(v_i, cross(earth_rate_vector(P), r)))
+        v_e = matvec(c_e_i, sub(v_i, cross(earth_rate_vector(P), r_cg)))
         up = -matvec(ned_from_ecef(lat, lon), v_e)[2]
         disp = sub(matvec(c_e_i, r), (s[L.RAIL_ORIGIN], s[L.RAIL_ORIGIN + 1], s[L.RAIL_ORIGIN + 2]))
         along = dot(disp, (s[L.RAIL_DIR], s[L.RAIL_DIR + 1], s[L.RAIL_DIR + 2]))

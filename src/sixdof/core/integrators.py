@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from sixdof.core import layout as L
 from sixdof.core.dynamics import flight_derivative
 from sixdof.core.jit import jit, jit_inline
 
@@ -103,11 +104,10 @@ def _store(work, k, f):
 
 
 @jit
-def _error_norm(y0, y1, h, e, work, stages, rtol, atol):
-    """RMS over the state of the embedded error estimate h * sum_j e_j k_j, each component
-    scaled by atol + rtol max(|y0|, |y1|)."""
+def _error_norm(y0, y1, h, e, work, stages, rtol, atol, n):
+    """RMS over the first n state components of the embedded error estimate
+    h * sum_j e_j k_j, each scaled by atol + rtol max(|y0|, |y1|)."""
     acc = 0.0
-    n = y0.shape[0]
     for i in range(n):
         err = 0.0
         for j in range(stages):
@@ -129,7 +129,9 @@ def explicit_step(
         _stage(y, h, a, k, work, y1)
         flight_derivative(stage_time(t, h, c[k]), y1, mode, coasting, P, f1, aux, coeff)
         _store(work, k, f1)
-    return _error_norm(y, y1, h, e, work, stages, rtol, atol)
+    # in body axes phi is not a state (it stays 0) and does not count in the RMS
+    n = y.shape[0] if P[L.NON_ROLLING] != 0.0 else L.ROLL
+    return _error_norm(y, y1, h, e, work, stages, rtol, atol, n)
 
 
 @jit
@@ -204,16 +206,21 @@ def interpolate(method, y0, f0, y1, f1, work, h, theta, out):
     if method != 0:
         hermite(y0, f0, y1, f1, h, theta, out)
         return
-    t2 = theta * theta
-    powers = (theta, t2, t2 * theta, t2 * t2)
-    weights = np.empty(7)
-    for k in range(7):
-        acc = 0.0
-        for j in range(4):
-            acc += DP_DENSE[k, j] * powers[j]
-        weights[k] = h * acc
-    for i in range(y0.shape[0]):
-        acc = 0.0
-        for k in range(7):
-            acc += weights[k] * work[k, i]
-        out[i] = y0[i] + acc
+    w0, w2, w3 = _dense_weight(0, theta, h), _dense_weight(2, theta, h), _dense_weight(3, theta, h)
+    w4, w5, w6 = _dense_weight(4, theta, h), _dense_weight(5, theta, h), _dense_weight(6, theta, h)
+    for i in range(y0.shape[0]):  # stage 1 has weight 0 in DP5
+        out[i] = y0[i] + (
+            w0 * work[0, i]
+            + w2 * work[2, i]
+            + w3 * work[3, i]
+            + w4 * work[4, i]
+            + w5 * work[5, i]
+            + w6 * work[6, i]
+        )
+
+
+@jit_inline
+def _dense_weight(k, theta, h):
+    """h times the polynomial in theta of stage k of DP_DENSE (Horner)."""
+    d = DP_DENSE
+    return h * theta * (d[k, 0] + theta * (d[k, 1] + theta * (d[k, 2] + theta * d[k, 3])))

@@ -27,47 +27,56 @@ BOOKKEEPING = ("run", "status", "reason")
 OUTPUTS = ("impact_x_m", "impact_y_m")
 
 
-def sampled_inputs(results: pd.DataFrame, outputs: Sequence[str]) -> list[str]:
-    """The numeric input columns of a results table that vary between the ok runs."""
+def _candidate_inputs(results: pd.DataFrame, outputs: Sequence[str]) -> list[str]:
+    """The numeric columns of a results table that are neither bookkeeping nor outputs."""
     from sixdof.dispersion.runner import OUTPUT_COLUMNS
 
-    ok = results[results["status"].astype(str) == "ok"]
     skip = set(BOOKKEEPING) | set(OUTPUT_COLUMNS) | set(outputs)
     return [
-        c
-        for c in results.columns
-        if c not in skip
-        and pd.api.types.is_numeric_dtype(results[c])
-        and np.nanstd(ok[c].to_numpy(float)) > 0.0
+        c for c in results.columns if c not in skip and pd.api.types.is_numeric_dtype(results[c])
     ]
 
 
+def _finite_or_none(value: float) -> float | None:
+    return float(value) if np.isfinite(value) else None
+
+
 def output_sensitivity(inputs: np.ndarray, output: np.ndarray) -> dict[str, Any]:
-    """Spearman rho and SRC of each column of ``inputs`` [n, k] for ``output`` [n], and R^2
-    of the linear fit (None where the output does not vary)."""
+    """Spearman rho and SRC of each column of ``inputs`` [n, k] (each varying) for
+    ``output`` [n], R^2 of the linear fit and R^2 adjusted for the k fitted slopes,
+    1 - (1 - R^2)(n - 1)/(n - k - 1) (None where they are undefined: fewer than k + 2 runs,
+    or an output that does not vary). With few runs per input R^2 is high by chance;
+    the adjusted value is not."""
     n, k = inputs.shape
     if n < k + 2 or np.std(output) == 0.0:
-        return {"r2": None, "spearman": [None] * k, "src": [None] * k}
-    rho = [float(spearmanr(inputs[:, j], output).statistic) for j in range(k)]
+        return {"r2": None, "r2_adjusted": None, "spearman": [None] * k, "src": [None] * k}
+    rho = [_finite_or_none(spearmanr(inputs[:, j], output).statistic) for j in range(k)]
     design = np.column_stack([np.ones(n), inputs])
     coef, *_ = np.linalg.lstsq(design, output, rcond=None)
     residual = output - design @ coef
     r2 = 1.0 - float(residual @ residual) / float(((output - output.mean()) ** 2).sum())
     src = coef[1:] * inputs.std(axis=0, ddof=1) / output.std(ddof=1)
-    return {"r2": r2, "spearman": rho, "src": [float(s) for s in src]}
+    return {
+        "r2": r2,
+        "r2_adjusted": 1.0 - (1.0 - r2) * (n - 1) / (n - k - 1),
+        "spearman": rho,
+        "src": [_finite_or_none(s) for s in src],
+    }
 
 
 def input_sensitivity(
     results: pd.DataFrame, outputs: Sequence[str] = OUTPUTS
 ) -> dict[str, dict[str, Any]]:
-    """For each output: ``r2`` and ``inputs``, a list of ``{input, spearman, src,
-    variance_share}`` (variance_share = SRC^2) sorted by |SRC|, largest first, from the ok
-    runs with every value finite. Empty when nothing was sampled."""
-    names = sampled_inputs(results, outputs)
+    """For each output: ``r2``, ``r2_adjusted``, ``runs`` and ``inputs``, a list of
+    ``{input, spearman, src, variance_share}`` (variance_share = SRC^2) sorted by |SRC|,
+    largest first, over the ok runs with every value finite and the inputs that vary among
+    them. Empty when nothing was sampled."""
+    candidates = _candidate_inputs(results, outputs)
+    ok = results[results["status"].astype(str) == "ok"][[*candidates, *outputs]]
+    ok = ok[np.isfinite(ok.to_numpy(float)).all(axis=1)]
+    names = [c for c in candidates if np.std(ok[c].to_numpy(float)) > 0.0]
     if not names:
         return {}
-    ok = results[results["status"].astype(str) == "ok"][[*names, *outputs]]
-    ok = ok[np.isfinite(ok.to_numpy(float)).all(axis=1)]
     x = ok[names].to_numpy(float)
     report: dict[str, dict[str, Any]] = {}
     for output in outputs:
@@ -82,5 +91,10 @@ def input_sensitivity(
             for name, rho, src in zip(names, found["spearman"], found["src"], strict=True)
         ]
         rows.sort(key=lambda row: -abs(row["src"] or 0.0))
-        report[output] = {"r2": found["r2"], "runs": len(ok), "inputs": rows}
+        report[output] = {
+            "r2": found["r2"],
+            "r2_adjusted": found["r2_adjusted"],
+            "runs": len(ok),
+            "inputs": rows,
+        }
     return report

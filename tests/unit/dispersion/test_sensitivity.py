@@ -71,6 +71,31 @@ def test_failed_and_non_finite_runs_are_left_out():
     assert rows["a"]["src"] == pytest.approx(3.0 / math.sqrt(11.0), abs=0.08)
 
 
+def test_input_constant_among_the_usable_runs_is_left_out():
+    """An input that varies only in runs that are dropped (failed, non-finite) is constant
+    among the rest: it is not reported (no NaN correlation in summary.json)."""
+    table = _table(n=200)
+    table["c"] = 1.0
+    table.loc[:9, "c"] = np.linspace(2.0, 3.0, 10)
+    table.loc[:9, "impact_x_m"] = np.nan
+    report = input_sensitivity(table)["impact_x_m"]
+    assert {r["input"] for r in report["inputs"]} == {"a", "b"}
+    assert report["runs"] == 190
+
+
+def test_adjusted_r2_removes_the_chance_fit_of_few_runs():
+    """Pure noise on 2 inputs with 12 runs: R^2 is high by chance (E = k/(n-1) = 0.18), the
+    adjusted R^2 is not (E = 0). Averaged over 200 tables, within 4 standard errors."""
+    r2, adjusted = [], []
+    for seed in range(200):
+        table = _table(n=12, seed=seed)
+        block = input_sensitivity(table)["impact_y_m"]
+        r2.append(block["r2"])
+        adjusted.append(block["r2_adjusted"])
+    assert np.mean(r2) == pytest.approx(2.0 / 11.0, abs=4 * np.std(r2) / math.sqrt(200))
+    assert np.mean(adjusted) == pytest.approx(0.0, abs=4 * np.std(adjusted) / math.sqrt(200))
+
+
 def test_nothing_sampled_gives_an_empty_report():
     table = _table(n=50).drop(columns=["a", "b"])
     assert input_sensitivity(table) == {}
@@ -78,5 +103,5 @@ def test_nothing_sampled_gives_an_empty_report():
 
 def test_too_few_runs_for_the_regression():
     report = input_sensitivity(_table(n=3))["impact_x_m"]
-    assert report["r2"] is None
+    assert report["r2"] is None and report["r2_adjusted"] is None
     assert all(r["src"] is None and r["variance_share"] is None for r in report["inputs"])
