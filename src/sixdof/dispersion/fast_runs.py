@@ -124,6 +124,21 @@ class FastPlan:
 
 
 _PLANS: dict[str, FastPlan | None] = {}
+_PREPARED: dict[str, PreparedCampaign] = {}
+
+
+def same_preparation(prepared: PreparedCampaign) -> PreparedCampaign:
+    """The first copy of ``prepared`` this process saw (same ``key``: the same preparation).
+    A local worker receives a pickled copy with every chunk; the plans compare the run's
+    data with their nominal's by identity (``mixed``: a table no draw touched is the base's
+    own object), so the runs of a copy other than the one the plan was made from would be
+    validated and lowered in full, about 0.8 ms a run more for the three-body mission."""
+    kept = _PREPARED.get(prepared.key)
+    if kept is None:
+        if len(_PREPARED) > 8:  # a long-lived process (a Dask worker): the last few
+            _PREPARED.pop(next(iter(_PREPARED)))
+        kept = _PREPARED[prepared.key] = prepared
+    return kept
 
 
 def remembered_plan(plans: dict[str, Any], prepared: PreparedCampaign, make: Any) -> Any:

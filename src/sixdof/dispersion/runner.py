@@ -44,7 +44,7 @@ from sixdof.core.outputs import COLUMN
 from sixdof.core.params import Held, pack
 from sixdof.dispersion import guided_runs
 from sixdof.dispersion.dask_runner import CONNECT_TIMEOUT_S, close, connect, dask_results
-from sixdof.dispersion.fast_runs import fast_run, plan_for
+from sixdof.dispersion.fast_runs import fast_run, plan_for, same_preparation
 from sixdof.dispersion.geometry_runs import geometry_run
 from sixdof.dispersion.geometry_runs import plan_for as geometry_plan
 from sixdof.dispersion.guided_runs import GUIDED_COLUMNS, GUIDED_TEXT_COLUMNS
@@ -202,7 +202,10 @@ def _body_columns(prepared: PreparedCampaign) -> list[str]:
 
 def run_chunk(prepared: PreparedCampaign, chunk: int) -> pd.DataFrame:
     """Results of one chunk, columns in a fixed order (run, status, reason, inputs,
-    outputs); inputs and outputs are floats but the text inputs (``weather.name``)."""
+    outputs); inputs and outputs are floats but the text inputs (``weather.name``).
+    A copy of a preparation already seen in this process is flown as that one (its plans'
+    nominal data are compared by identity: ``fast_runs.same_preparation``)."""
+    prepared = same_preparation(prepared)
     fly, guided = run_function(prepared)
     try:
         rows = [fly(prepared, run) for run in chunk_runs(prepared, chunk)]
@@ -303,9 +306,11 @@ def _local_results(
             yield fly_and_store(store, chunk)
         return
     # Load the compiled flight loop (and a guided campaign's law and reference) before
-    # forking, so no worker loads it again.
+    # forking, so no worker loads it again; the workers inherit its plans, made from the
+    # preparation their copies are flown as (``same_preparation``).
+    prepared = same_preparation(store.prepared)
     try:
-        run_function(store.prepared)[0](store.prepared, chunk_runs(store.prepared, chunks[0])[0])
+        run_function(prepared)[0](prepared, chunk_runs(prepared, chunks[0])[0])
     finally:
         release_full_path_field()
     queue = iter(chunks)
