@@ -73,9 +73,29 @@ class StagedPlan:
     memo: dict[Any, Any] = field(default_factory=dict)
     enabled: bool = True
     verified: bool = False
-    #: per body lowered in a run (in order), its last packed array and the blocks in it
-    #: (``core.params.pack_reusing``): a run's bodies are alive together, so one memo each
-    held: list[Reused] = field(default_factory=list, repr=False)
+    #: per weather source, per body lowered in a run (in order), its last packed array and
+    #: the blocks in it (``core.params.pack_reusing``): a run's bodies are alive together,
+    #: so one memo each; per source, so that a run does not copy again the atmosphere
+    #: table (36 400 values) of the run before's sounding (``held_for``)
+    held: dict[int, list[Reused]] = field(default_factory=dict, repr=False)
+
+    def held_for(self, source: int) -> list[Reused]:
+        """The packed-array memos of weather source ``source``'s runs; past
+        ``HELD_BYTES`` held, the sources not yet seen share one (key -1)."""
+        if source not in self.held:
+            size = sum(
+                a.nbytes for memos in self.held.values() for m in memos for a, _ in m.values()
+            )
+            if size > HELD_BYTES:
+                return self.held.setdefault(-1, [])
+            self.held[source] = []
+        return self.held[source]
+
+
+#: Bytes of packed arrays a staged plan keeps per process beyond the first weather
+#: source's (``StagedPlan.held_for``): a few soundings' atmosphere tables, not as many
+#: gridded fields (~10 MB each).
+HELD_BYTES = 64e6
 
 
 class _Unexpressed(Exception):
@@ -130,7 +150,7 @@ def fast_staged_row(prepared: PreparedCampaign, run: int) -> dict[str, Any] | No
     if scenario is None:
         return None
     tables = _drawn_tables(scenario, plan.tables)
-    lowering = BodyLowering(plan.memo, tables, draws.values, plan.held)
+    lowering = BodyLowering(plan.memo, tables, draws.values, plan.held_for(draws.source))
     try:
         row, segments = _fly(scenario, lowering)
     except _Unexpressed:
