@@ -67,8 +67,27 @@ def _burnout(stage: StageConfig) -> tuple[float, float, InertiaConfig]:
     return m.initial_kg - m.propellant_kg, cg, m.inertia_burnout_kg_m2 or m.inertia_initial_kg_m2
 
 
+#: ``stack_mass`` results by the identity of the stages' mass models (frozen), which hold
+#: them: a campaign whose draws leave the masses alone composes each stack once
+_STACK_MASS: dict[tuple[int, ...], tuple[tuple[MassConfig, ...], MassConfig]] = {}
+
+
 def stack_mass(stages: Sequence[StageConfig]) -> MassConfig:
-    """Mass properties of stages[0] (burning) carrying stages[1:] (unburnt)."""
+    """Mass properties of stages[0] (burning) carrying stages[1:] (unburnt); the same
+    object again for the same mass models (``_STACK_MASS``)."""
+    masses = tuple(s.mass for s in stages)
+    key = tuple(map(id, masses))
+    hit = _STACK_MASS.get(key)
+    if hit is not None and all(a is b for a, b in zip(hit[0], masses, strict=True)):
+        return hit[1]
+    if len(_STACK_MASS) >= 64:  # mass draws: a new composition every run
+        _STACK_MASS.clear()
+    composed = _composed(stages)
+    _STACK_MASS[key] = (masses, composed)
+    return composed
+
+
+def _composed(stages: Sequence[StageConfig]) -> MassConfig:
     above = [_initial(s) for s in stages[1:]]
     m0, cg0, i0 = combine([_initial(stages[0]), *above])
     mk, cgk, ik = combine([_burnout(stages[0]), *above])
