@@ -76,10 +76,11 @@ def dask_results(
     store: ResultStore,
     chunks: list[int],
     run_chunk: Callable[[Any, int], pd.DataFrame],
-) -> Generator[int, None, None]:
+) -> Generator[tuple[int, pd.DataFrame], None, None]:
     """Fly the chunks on the cluster (whose workers need not share our disk); the chunks
-    come back here to be written. Stops at the first failed write or if the scheduler is
-    lost (:class:`CampaignStopped`); cancels the remaining chunks whatever stops it."""
+    come back here to be written, and are yielded (chunk, results). Stops at the first
+    failed write or if the scheduler is lost (:class:`CampaignStopped`); cancels the
+    remaining chunks whatever stops it."""
     from distributed import as_completed
 
     address = getattr(client.scheduler, "address", None) or "?"
@@ -90,9 +91,9 @@ def dask_results(
             futures = {client.submit(run_chunk, remote, k, pure=False): k for k in chunks}
             for future in as_completed(futures):
                 frame = future.result()
-                store.write(futures[future], frame)
-                del futures[future]
-                yield len(frame)
+                chunk = futures.pop(future)
+                store.write(chunk, frame)
+                yield chunk, frame
     except (CancelledError, OSError, TimeoutError) as exc:
         raise CampaignStopped(f"lost the Dask scheduler at {address} ({_why(exc)})") from None
     finally:

@@ -270,6 +270,7 @@ def run_campaign(
         if on_start is not None:
             on_start(sum(len(chunk_runs(prepared, k)) for k in done))
         pending = [k for k in range(n_chunks(prepared)) if k not in done]
+        flown: dict[int, pd.DataFrame] = {}  # merged from memory: not read back from disk
         if pending:
             finished = (
                 dask_results(client, store, pending, run_chunk)
@@ -277,34 +278,56 @@ def run_campaign(
                 else _local_results(store, pending, workers)
             )
             with closing(finished):
-                for n_runs in finished:
+                for chunk, frame in finished:
+                    flown[chunk] = frame
                     if progress is not None:
-                        progress(n_runs)
-        return store.collect()
+                        progress(len(frame))
+        return store.collect(flown)
     finally:
         if client is not None:
             close(client)
         store.remove_partial()
 
 
-def fly_and_store(store: ResultStore, chunk: int) -> int:
-    """Fly one chunk and write its file; the number of runs it held."""
+def fly_and_store(store: ResultStore, chunk: int) -> tuple[int, pd.DataFrame]:
+    """Fly one chunk and write its file; (the chunk, its results)."""
     frame = run_chunk(store.prepared, chunk)
     store.write(chunk, frame)
-    return len(frame)
+    return chunk, frame
+
+
+#: The store of each campaign flying on local processes, by ``id``: the forked workers
+#: inherit it, so a chunk's task sends its number only, not the campaign (~80 kB pickled)
+_FORKED_STORES: dict[int, ResultStore] = {}
+
+
+def _fly_forked(store_id: int, chunk: int) -> tuple[int, pd.DataFrame]:
+    """:func:`fly_and_store` in a local worker, the store inherited (``_FORKED_STORES``)."""
+    return fly_and_store(_FORKED_STORES[store_id], chunk)
 
 
 def _local_results(
     store: ResultStore, chunks: list[int], workers: int | None
-) -> Generator[int, None, None]:
-    """Fly the chunks on local processes; each worker writes its own chunk files. At most
-    two chunks per worker are queued; the first failure (a write, Ctrl-C, the consumer
-    closing us) cancels them and terminates the workers."""
+) -> Generator[tuple[int, pd.DataFrame], None, None]:
+    """Fly the chunks on local processes; each worker writes its own chunk files and sends
+    their results back. At most two chunks per worker are queued; the first failure (a
+    write, Ctrl-C, the consumer closing us) cancels them and terminates the workers."""
     workers = workers or os.cpu_count() or 1
     if workers == 1:
         for chunk in chunks:
             yield fly_and_store(store, chunk)
         return
+    _FORKED_STORES[id(store)] = store
+    try:
+        yield from _pool_results(store, chunks, workers)
+    finally:
+        _FORKED_STORES.pop(id(store), None)
+
+
+def _pool_results(
+    store: ResultStore, chunks: list[int], workers: int
+) -> Generator[tuple[int, pd.DataFrame], None, None]:
+    """:func:`_local_results` on ``workers`` forked processes."""
     # Load the compiled flight loop (and a guided campaign's law and reference) before
     # forking, so no worker loads it again; the workers inherit its plans, made from the
     # preparation their copies are flown as (``same_preparation``).
@@ -317,15 +340,16 @@ def _local_results(
     with deferred_interrupt() as interrupted:
         pool = start_pool(workers)
         try:
-            pending = {pool.submit(fly_and_store, store, k) for k in islice(queue, 2 * workers)}
+            task = partial(pool.submit, _fly_forked, id(store))
+            pending = {task(k) for k in islice(queue, 2 * workers)}
             while pending:
                 finished, pending = wait(pending, POLL_S, return_when=FIRST_COMPLETED)
                 if interrupted.is_set():
                     raise KeyboardInterrupt
                 for future in finished:
-                    n_runs = future.result()
-                    pending |= {pool.submit(fly_and_store, store, k) for k in islice(queue, 1)}
-                    yield n_runs
+                    result = future.result()
+                    pending |= {task(k) for k in islice(queue, 1)}
+                    yield result
         except BrokenProcessPool:
             stop_pool(pool)
             raise CampaignStopped("a worker process died (killed, or out of memory)") from None

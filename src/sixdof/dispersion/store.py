@@ -158,6 +158,10 @@ class ResultStore:
     def write(self, chunk: int, frame: pd.DataFrame) -> None:
         write_atomic(self.path(chunk), lambda tmp: frame.to_parquet(tmp, index=False))
 
-    def collect(self) -> pd.DataFrame:
-        frames = [pd.read_parquet(self.path(k)) for k in sorted(self.done())]
+    def collect(self, flown: dict[int, pd.DataFrame] | None = None) -> pd.DataFrame:
+        """Every chunk's results, sorted by run: those of ``flown`` (chunk -> results of
+        the chunks just flown and written) as they are, the other chunk files read."""
+        flown = flown or {}
+        done = self.done() | set(flown)
+        frames = [flown[k] if k in flown else pd.read_parquet(self.path(k)) for k in sorted(done)]
         return pd.concat(frames, ignore_index=True).sort_values("run", ignore_index=True)

@@ -89,6 +89,24 @@ def test_same_results_whatever_the_workers_and_chunks(campaign: Path, tmp_path: 
     assert serial["impact_x_m"].std() > 0.0  # the draws do perturb the flights
 
 
+@pytest.mark.parametrize("workers", [1, 2])
+def test_results_merged_in_memory_are_the_chunk_files(
+    campaign: Path, tmp_path: Path, workers: int, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The chunks a campaign flies are merged from memory (their files are not read back):
+    the same table, values and types, as reading every chunk file."""
+    prepared = load_campaign(campaign)
+    read: list[Path] = []
+    reader = pd.read_parquet
+    monkeypatch.setattr(pd, "read_parquet", lambda path, **kw: read.append(path) or reader(path))
+    merged = run_campaign(prepared, tmp_path / "out", workers=workers)
+    assert read == []
+    monkeypatch.undo()
+    from_files = ResultStore(tmp_path / "out", prepared).collect()
+    pd.testing.assert_frame_equal(merged, from_files, check_exact=True)
+    assert len(merged) == RUNS
+
+
 def test_resume_completes_without_rerunning_or_duplicating(campaign: Path, tmp_path: Path) -> None:
     prepared = load_campaign(campaign)
     out = tmp_path / "out"
