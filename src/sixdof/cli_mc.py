@@ -170,9 +170,12 @@ class _CampaignBar:
 
 def _runs_done(prepared: Any, out: Path) -> str:
     """How many runs have their chunk file in ``out`` (what --resume will not fly again)."""
+    from sixdof.dispersion.chunking import resolved
     from sixdof.dispersion.runner import ResultStore, chunk_runs
 
-    done = sum(len(chunk_runs(prepared, k)) for k in ResultStore(out, prepared).done())
+    store = ResultStore(out, prepared)
+    prepared = resolved(prepared, store.recorded_chunk_size(), 1, False)  # "auto": its size
+    done = sum(len(chunk_runs(prepared, k)) for k in store.done())
     return f"{done} of {prepared.campaign.runs} runs done"
 
 

@@ -21,7 +21,13 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import (
+    Field,
+    ValidationError,
+    ValidatorFunctionWrapHandler,
+    WrapValidator,
+    model_validator,
+)
 
 from sixdof.config.models import FiniteFloat, PositiveFloat, StrictModel, as_tuple
 from sixdof.errors import FieldProblem
@@ -196,6 +202,20 @@ class WeatherDraw(StrictModel):
         return self
 
 
+def _one_chunk_message(value: Any, handler: ValidatorFunctionWrapHandler) -> Any:
+    """One message for a bad ``chunk_size`` (the union would give one per alternative)."""
+    try:
+        return handler(value)
+    except ValidationError:
+        raise ValueError('expected a whole number of runs >= 1, or "auto"') from None
+
+
+#: Runs per chunk, or "auto" (``dispersion.chunking``).
+ChunkSize = Annotated[
+    Annotated[int, Field(ge=1)] | Literal["auto"], WrapValidator(_one_chunk_message)
+]
+
+
 class Campaign(StrictModel):
     """A validated campaign; ``scenario`` is resolved relative to the campaign file."""
 
@@ -203,7 +223,9 @@ class Campaign(StrictModel):
     scenario: str
     seed: Annotated[int, Field(ge=0)] = 0
     runs: Annotated[int, Field(ge=1, le=100_000_000)]
-    chunk_size: Annotated[int, Field(ge=1)] = 50
+    #: runs per task and per results file; "auto": about CHUNK_S of one worker's CPU time
+    #: (``chunking``), recorded in campaign.json for --resume
+    chunk_size: ChunkSize = 50
     aim_m: Annotated[tuple[FiniteFloat, FiniteFloat], as_tuple(2)] | None = None
     uncertainty: list[Uncertainty] = Field(default_factory=list)
     thrust_quadrilateral: ThrustQuadrilateral | None = None

@@ -43,6 +43,7 @@ from sixdof.core.flight_loop import (
 from sixdof.core.outputs import COLUMN
 from sixdof.core.params import Held, pack
 from sixdof.dispersion import guided_runs
+from sixdof.dispersion.chunking import chunk_size, resolved
 from sixdof.dispersion.dask_runner import CONNECT_TIMEOUT_S, close, connect, dask_results
 from sixdof.dispersion.fast_runs import fast_run, plan_for, same_preparation
 from sixdof.dispersion.geometry_runs import geometry_run
@@ -76,12 +77,12 @@ OUTPUT_COLUMNS = (
 
 def chunk_runs(prepared: PreparedCampaign, chunk: int) -> range:
     """Run numbers of chunk ``chunk``."""
-    size = prepared.campaign.chunk_size
+    size = chunk_size(prepared)
     return range(chunk * size, min((chunk + 1) * size, prepared.campaign.runs))
 
 
 def n_chunks(prepared: PreparedCampaign) -> int:
-    return math.ceil(prepared.campaign.runs / prepared.campaign.chunk_size)
+    return math.ceil(prepared.campaign.runs / chunk_size(prepared))
 
 
 #: the full path's (and a guided run's) last packed array and its gridded weather field
@@ -265,6 +266,9 @@ def run_campaign(
     guided_runs.check_law(prepared)  # a bad law before campaign.json is written
     client = connect(scheduler, prepared.source, connect_timeout_s) if scheduler else None
     try:
+        recorded = store.recorded_chunk_size() if resume else None
+        prepared = resolved(prepared, recorded, workers or os.cpu_count() or 1, client is None)
+        store = ResultStore(Path(out_dir), prepared)  # "auto": the chunks of that size
         store.open(resume, overwrite)
         done = store.done()
         if on_start is not None:
@@ -340,15 +344,15 @@ def _pool_results(
     with deferred_interrupt() as interrupted:
         pool = start_pool(workers)
         try:
-            task = partial(pool.submit, _fly_forked, id(store))
-            pending = {task(k) for k in islice(queue, 2 * workers)}
+            key = id(store)
+            pending = {pool.submit(_fly_forked, key, k) for k in islice(queue, 2 * workers)}
             while pending:
                 finished, pending = wait(pending, POLL_S, return_when=FIRST_COMPLETED)
                 if interrupted.is_set():
                     raise KeyboardInterrupt
                 for future in finished:
                     result = future.result()
-                    pending |= {task(k) for k in islice(queue, 1)}
+                    pending |= {pool.submit(_fly_forked, key, k) for k in islice(queue, 1)}
                     yield result
         except BrokenProcessPool:
             stop_pool(pool)

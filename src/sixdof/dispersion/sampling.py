@@ -43,7 +43,8 @@ class PreparedCampaign:
     ``geometry`` the scenario's raw ``[vehicle.geometry]`` when a draw perturbs it
     (``geometry_draws``: each such run predicts its aerodynamic table again).
     ``key`` names this preparation in the processes that fly it (a copy sent to a worker
-    keeps it), for the per-process plans of ``fast_runs``.
+    keeps it), for the per-process plans of ``fast_runs``. ``chunks``: the runs per chunk
+    when the campaign's ``chunk_size`` is "auto", once resolved (``chunking.resolved``).
     """
 
     campaign: Campaign
@@ -53,6 +54,7 @@ class PreparedCampaign:
     files: tuple[Path, ...] = ()
     weather: WeatherSet | None = None
     geometry: dict[str, Any] | None = None
+    chunks: int | None = None
     key: str = field(default_factory=lambda: uuid.uuid4().hex, init=False, compare=False)
 
     @property

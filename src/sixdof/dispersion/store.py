@@ -17,6 +17,7 @@ from typing import Any
 
 import pandas as pd
 
+from sixdof.dispersion.chunking import chunk_size
 from sixdof.dispersion.fingerprint import campaign_root, fingerprint, mismatch
 from sixdof.errors import ScenarioError
 
@@ -118,6 +119,15 @@ class ResultStore:
                 f"another --out, or delete {where} (or pass --overwrite) to start afresh",
             )
 
+    def recorded_chunk_size(self) -> int | None:
+        """The runs per chunk ``campaign.json`` records (the size of the chunk files
+        here; an "auto" campaign resumes with it), or None."""
+        try:
+            size = json.loads(self.stamp.read_text(encoding="utf-8")).get("chunk_size")
+        except (OSError, ValueError, AttributeError):
+            return None
+        return size if isinstance(size, int) and not isinstance(size, bool) and size > 0 else None
+
     def open(self, resume: bool = False, overwrite: bool = False) -> None:
         """Check the directory, then create it (or clear it, with ``overwrite``) and write
         ``campaign.json``. A directory that cannot be written is a ScenarioError."""
@@ -127,7 +137,8 @@ class ResultStore:
                 self._clear()
             self.chunk_dir.mkdir(parents=True, exist_ok=True)
             self.remove_partial()
-            write_text_atomic(self.stamp, json.dumps(fingerprint(self.prepared), indent=2) + "\n")
+            record = {**fingerprint(self.prepared), "chunk_size": chunk_size(self.prepared)}
+            write_text_atomic(self.stamp, json.dumps(record, indent=2) + "\n")
         except (OSError, CampaignWriteError) as exc:
             reason = exc.reason if isinstance(exc, CampaignWriteError) else exc.strerror
             raise ScenarioError(

@@ -209,8 +209,10 @@ def test_staged_runs_share_the_field_per_body_bit_for_bit(tmp_path, monkeypatch)
     from sixdof.mission import fast_runs as staged
 
     plan, _ = _shared_equals_fresh(_staged_campaign(tmp_path), staged, tmp_path, monkeypatch)
-    assert len(plan.held) == 5  # the stack, then two stacks or bodies per separation
-    assert len({id(array) for h in plan.held for array, _ in h.values()}) == 5
+    assert list(plan.held) == [0]  # one weather source: one set of kept arrays
+    held = plan.held[0]
+    assert len(held) == 5  # the stack, then two stacks or bodies per separation
+    assert len({id(array) for h in held for array, _ in h.values()}) == 5
 
 
 def test_geometry_runs_share_the_field_bit_for_bit(tmp_path, monkeypatch) -> None:
