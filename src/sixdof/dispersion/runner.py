@@ -1,12 +1,14 @@
 """Campaign runners: all local cores (process pool) or a Dask cluster, same chunks.
 
-Runs are grouped in fixed chunks of ``chunk_size`` consecutive run numbers. Each finished
-chunk is written at once as ``OUT/chunks/chunk-NNNNNN.parquet`` (written to a temporary
-name, then renamed: ``store``), so a killed campaign loses at most the chunks in flight,
-and ``resume`` flies only the chunks that have no file yet, once ``campaign.json`` proves
-the directory was made from the same inputs (``fingerprint``). Nothing else is kept in
-memory than the chunk being flown (no trajectories). Local workers stop with the campaign
-(``local_pool``); a Dask cluster is reached before anything is written (``dask_runner``).
+Runs are grouped in fixed chunks of ``chunk_size`` consecutive run numbers (``"auto"``:
+sized by time, ``chunking``). Each finished chunk is written at once as
+``OUT/chunks/chunk-NNNNNN.parquet`` (written to a temporary name, then renamed:
+``store``), so a killed campaign loses at most the chunks in flight, and ``resume`` flies
+only the chunks that have no file yet, once ``campaign.json`` proves the directory was
+made from the same inputs (``fingerprint``). No trajectory is kept: the result rows of
+the chunks flown come back to the campaign's process, which merges them at the end with
+the chunk files of an earlier run. Local workers stop with the campaign (``local_pool``);
+a Dask cluster is reached before anything is written (``dask_runner``).
 """
 
 from __future__ import annotations
