@@ -61,7 +61,7 @@ def test_reduced_mission_campaign_draws_three_ellipses(tmp_path: Path) -> None:
     (tmp_path / "tests").symlink_to(REPO / "tests")  # the soundings, ../../tests/data
     campaign = folder / "mission_campaign.toml"
     text = campaign.read_text().replace("runs = 200", "runs = 20")
-    campaign.write_text(text.replace("chunk_size = 20", "chunk_size = 10"))
+    campaign.write_text(text.replace('chunk_size = "auto"', "chunk_size = 10"))
     out = tmp_path / "out"
     args = ["mc", "run", str(campaign), "--out", str(out), "--workers", "1", "--export", "kml"]
     result = CliRunner().invoke(app, args)

@@ -7,6 +7,7 @@ more for the three-body mission)."""
 
 from __future__ import annotations
 
+import dataclasses
 import pickle
 from pathlib import Path
 from typing import Any
@@ -16,15 +17,20 @@ import pytest
 
 from sixdof.core import layout as L
 from sixdof.dispersion.runner import run_chunk
-from sixdof.dispersion.sampling import load_campaign
+from sixdof.dispersion.sampling import PreparedCampaign, load_campaign
 from sixdof.mission import fast_runs
 
 REPO = Path(__file__).resolve().parents[3]
 CAMPAIGN = REPO / "examples" / "two_stage" / "mission_campaign.toml"
 
 
+def _prepared() -> PreparedCampaign:
+    """The example's campaign in 20-run chunks (it has ``chunk_size = "auto"``)."""
+    return dataclasses.replace(load_campaign(CAMPAIGN), chunks=20)
+
+
 def test_a_copy_of_the_campaign_reuses_the_plans_tables() -> None:
-    prepared = load_campaign(CAMPAIGN)
+    prepared = _prepared()
     first = run_chunk(prepared, 0)  # 20 runs: every one of the four soundings drawn
     assert first["weather.source"].nunique() == 4
     plan = fast_runs.plan_for(prepared)
@@ -42,7 +48,7 @@ def test_each_sounding_keeps_its_packed_arrays(monkeypatch: pytest.MonkeyPatch) 
     (36 400 values; the run before may have flown another sounding)."""
     from sixdof.core import params
 
-    prepared = load_campaign(CAMPAIGN)
+    prepared = _prepared()
     run_chunk(prepared, 0)  # every sounding flown, every array made
     plan = fast_runs.plan_for(prepared)
     assert plan is not None and plan.enabled and sorted(plan.held) == [0, 1, 2, 3]
