@@ -64,6 +64,22 @@ def test_stack_inertia_is_the_parallel_axis_sum(tmp_path: Path) -> None:
     assert mass.inertia_burnout_kg_m2.yy == pytest.approx(yy_k, rel=1e-14)
 
 
+def test_the_stack_of_the_same_mass_models_is_composed_once(tmp_path: Path) -> None:
+    """``stack_mass`` keeps its composition per mass models (frozen, compared by
+    identity): the same object again for the same ones, a new one when a stage's mass
+    is another model (a campaign's mass draw), equal to it composed afresh."""
+    sc = load_scenario(_write(tmp_path, TEXT))
+    assert sc.stages is not None
+    first = stack_mass(sc.stages)
+    assert stack_mass(list(sc.stages)) is first
+    heavier = sc.stages[1].mass.model_copy(update={"initial_kg": 35.0})
+    stages = [sc.stages[0], sc.stages[1].model_copy(update={"mass": heavier})]
+    other = stack_mass(stages)
+    assert other is not first and other.initial_kg == 54.0 + 35.0
+    again = stack_mass([sc.stages[0], sc.stages[1].model_copy()])  # the same mass model
+    assert again is first
+
+
 @pytest.mark.parametrize(
     ("old", "new", "key", "expected"),
     [
