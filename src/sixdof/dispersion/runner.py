@@ -1,12 +1,14 @@
 """Campaign runners: all local cores (process pool) or a Dask cluster, same chunks.
 
-Runs are grouped in fixed chunks of ``chunk_size`` consecutive run numbers. Each finished
-chunk is written at once as ``OUT/chunks/chunk-NNNNNN.parquet`` (written to a temporary
-name, then renamed: ``store``), so a killed campaign loses at most the chunks in flight,
-and ``resume`` flies only the chunks that have no file yet, once ``campaign.json`` proves
-the directory was made from the same inputs (``fingerprint``). Nothing else is kept in
-memory than the chunk being flown (no trajectories). Local workers stop with the campaign
-(``local_pool``); a Dask cluster is reached before anything is written (``dask_runner``).
+Runs are grouped in fixed chunks of ``chunk_size`` consecutive run numbers (``"auto"``:
+sized by time, ``chunking``). Each finished chunk is written at once as
+``OUT/chunks/chunk-NNNNNN.parquet`` (written to a temporary name, then renamed:
+``store``), so a killed campaign loses at most the chunks in flight, and ``resume`` flies
+only the chunks that have no file yet, once ``campaign.json`` proves the directory was
+made from the same inputs (``fingerprint``). No trajectory is kept: the result rows of
+the chunks flown come back to the campaign's process, which merges them at the end with
+the chunk files of an earlier run. Local workers stop with the campaign (``local_pool``);
+a Dask cluster is reached before anything is written (``dask_runner``).
 """
 
 from __future__ import annotations
@@ -43,8 +45,9 @@ from sixdof.core.flight_loop import (
 from sixdof.core.outputs import COLUMN
 from sixdof.core.params import Held, pack
 from sixdof.dispersion import guided_runs
+from sixdof.dispersion.chunking import chunk_size, resolved
 from sixdof.dispersion.dask_runner import CONNECT_TIMEOUT_S, close, connect, dask_results
-from sixdof.dispersion.fast_runs import fast_run, plan_for
+from sixdof.dispersion.fast_runs import fast_run, plan_for, same_preparation
 from sixdof.dispersion.geometry_runs import geometry_run
 from sixdof.dispersion.geometry_runs import plan_for as geometry_plan
 from sixdof.dispersion.guided_runs import GUIDED_COLUMNS, GUIDED_TEXT_COLUMNS
@@ -76,12 +79,12 @@ OUTPUT_COLUMNS = (
 
 def chunk_runs(prepared: PreparedCampaign, chunk: int) -> range:
     """Run numbers of chunk ``chunk``."""
-    size = prepared.campaign.chunk_size
+    size = chunk_size(prepared)
     return range(chunk * size, min((chunk + 1) * size, prepared.campaign.runs))
 
 
 def n_chunks(prepared: PreparedCampaign) -> int:
-    return math.ceil(prepared.campaign.runs / prepared.campaign.chunk_size)
+    return math.ceil(prepared.campaign.runs / chunk_size(prepared))
 
 
 #: the full path's (and a guided run's) last packed array and its gridded weather field
@@ -202,7 +205,10 @@ def _body_columns(prepared: PreparedCampaign) -> list[str]:
 
 def run_chunk(prepared: PreparedCampaign, chunk: int) -> pd.DataFrame:
     """Results of one chunk, columns in a fixed order (run, status, reason, inputs,
-    outputs); inputs and outputs are floats but the text inputs (``weather.name``)."""
+    outputs); inputs and outputs are floats but the text inputs (``weather.name``).
+    A copy of a preparation already seen in this process is flown as that one (its plans'
+    nominal data are compared by identity: ``fast_runs.same_preparation``)."""
+    prepared = same_preparation(prepared)
     fly, guided = run_function(prepared)
     try:
         rows = [fly(prepared, run) for run in chunk_runs(prepared, chunk)]
@@ -262,11 +268,15 @@ def run_campaign(
     guided_runs.check_law(prepared)  # a bad law before campaign.json is written
     client = connect(scheduler, prepared.source, connect_timeout_s) if scheduler else None
     try:
+        recorded = store.recorded_chunk_size() if resume else None
+        prepared = resolved(prepared, recorded, workers or os.cpu_count() or 1, client is None)
+        store = ResultStore(Path(out_dir), prepared)  # "auto": the chunks of that size
         store.open(resume, overwrite)
         done = store.done()
         if on_start is not None:
             on_start(sum(len(chunk_runs(prepared, k)) for k in done))
         pending = [k for k in range(n_chunks(prepared)) if k not in done]
+        flown: dict[int, pd.DataFrame] = {}  # merged from memory: not read back from disk
         if pending:
             finished = (
                 dask_results(client, store, pending, run_chunk)
@@ -274,53 +284,78 @@ def run_campaign(
                 else _local_results(store, pending, workers)
             )
             with closing(finished):
-                for n_runs in finished:
+                for chunk, frame in finished:
+                    flown[chunk] = frame
                     if progress is not None:
-                        progress(n_runs)
-        return store.collect()
+                        progress(len(frame))
+        return store.collect(flown)
     finally:
         if client is not None:
             close(client)
         store.remove_partial()
 
 
-def fly_and_store(store: ResultStore, chunk: int) -> int:
-    """Fly one chunk and write its file; the number of runs it held."""
+def fly_and_store(store: ResultStore, chunk: int) -> tuple[int, pd.DataFrame]:
+    """Fly one chunk and write its file; (the chunk, its results)."""
     frame = run_chunk(store.prepared, chunk)
     store.write(chunk, frame)
-    return len(frame)
+    return chunk, frame
+
+
+#: The store of each campaign flying on local processes, by ``id``: the forked workers
+#: inherit it, so a chunk's task sends its number only, not the campaign (~80 kB pickled)
+_FORKED_STORES: dict[int, ResultStore] = {}
+
+
+def _fly_forked(store_id: int, chunk: int) -> tuple[int, pd.DataFrame]:
+    """:func:`fly_and_store` in a local worker, the store inherited (``_FORKED_STORES``)."""
+    return fly_and_store(_FORKED_STORES[store_id], chunk)
 
 
 def _local_results(
     store: ResultStore, chunks: list[int], workers: int | None
-) -> Generator[int, None, None]:
-    """Fly the chunks on local processes; each worker writes its own chunk files. At most
-    two chunks per worker are queued; the first failure (a write, Ctrl-C, the consumer
-    closing us) cancels them and terminates the workers."""
+) -> Generator[tuple[int, pd.DataFrame], None, None]:
+    """Fly the chunks on local processes; each worker writes its own chunk files and sends
+    their results back. At most two chunks per worker are queued; the first failure (a
+    write, Ctrl-C, the consumer closing us) cancels them and terminates the workers."""
     workers = workers or os.cpu_count() or 1
     if workers == 1:
         for chunk in chunks:
             yield fly_and_store(store, chunk)
         return
-    # Load the compiled flight loop (and a guided campaign's law and reference) before
-    # forking, so no worker loads it again.
+    _FORKED_STORES[id(store)] = store
     try:
-        run_function(store.prepared)[0](store.prepared, chunk_runs(store.prepared, chunks[0])[0])
+        yield from _pool_results(store, chunks, workers)
+    finally:
+        _FORKED_STORES.pop(id(store), None)
+
+
+def _pool_results(
+    store: ResultStore, chunks: list[int], workers: int
+) -> Generator[tuple[int, pd.DataFrame], None, None]:
+    """:func:`_local_results` on ``workers`` forked processes."""
+    # Load the compiled flight loop (and a guided campaign's law and reference) before
+    # forking, so no worker loads it again; the workers inherit its plans, made from the
+    # preparation their copies are flown as (``same_preparation``).
+    prepared = same_preparation(store.prepared)
+    try:
+        run_function(prepared)[0](prepared, chunk_runs(prepared, chunks[0])[0])
     finally:
         release_full_path_field()
     queue = iter(chunks)
     with deferred_interrupt() as interrupted:
         pool = start_pool(workers)
         try:
-            pending = {pool.submit(fly_and_store, store, k) for k in islice(queue, 2 * workers)}
+            key = id(store)
+            pending = {pool.submit(_fly_forked, key, k) for k in islice(queue, 2 * workers)}
             while pending:
                 finished, pending = wait(pending, POLL_S, return_when=FIRST_COMPLETED)
                 if interrupted.is_set():
                     raise KeyboardInterrupt
                 for future in finished:
-                    n_runs = future.result()
-                    pending |= {pool.submit(fly_and_store, store, k) for k in islice(queue, 1)}
-                    yield n_runs
+                    result = future.result()
+                    pending |= {pool.submit(_fly_forked, key, k) for k in islice(queue, 1)}
+                    yield result
         except BrokenProcessPool:
             stop_pool(pool)
             raise CampaignStopped("a worker process died (killed, or out of memory)") from None

@@ -17,6 +17,7 @@ from typing import Any
 
 import pandas as pd
 
+from sixdof.dispersion.chunking import chunk_size
 from sixdof.dispersion.fingerprint import campaign_root, fingerprint, mismatch
 from sixdof.errors import ScenarioError
 
@@ -118,6 +119,15 @@ class ResultStore:
                 f"another --out, or delete {where} (or pass --overwrite) to start afresh",
             )
 
+    def recorded_chunk_size(self) -> int | None:
+        """The runs per chunk ``campaign.json`` records (the size of the chunk files
+        here; an "auto" campaign resumes with it), or None."""
+        try:
+            size = json.loads(self.stamp.read_text(encoding="utf-8")).get("chunk_size")
+        except (OSError, ValueError, AttributeError):
+            return None
+        return size if isinstance(size, int) and not isinstance(size, bool) and size > 0 else None
+
     def open(self, resume: bool = False, overwrite: bool = False) -> None:
         """Check the directory, then create it (or clear it, with ``overwrite``) and write
         ``campaign.json``. A directory that cannot be written is a ScenarioError."""
@@ -127,7 +137,8 @@ class ResultStore:
                 self._clear()
             self.chunk_dir.mkdir(parents=True, exist_ok=True)
             self.remove_partial()
-            write_text_atomic(self.stamp, json.dumps(fingerprint(self.prepared), indent=2) + "\n")
+            record = {**fingerprint(self.prepared), "chunk_size": chunk_size(self.prepared)}
+            write_text_atomic(self.stamp, json.dumps(record, indent=2) + "\n")
         except (OSError, CampaignWriteError) as exc:
             reason = exc.reason if isinstance(exc, CampaignWriteError) else exc.strerror
             raise ScenarioError(
@@ -158,6 +169,10 @@ class ResultStore:
     def write(self, chunk: int, frame: pd.DataFrame) -> None:
         write_atomic(self.path(chunk), lambda tmp: frame.to_parquet(tmp, index=False))
 
-    def collect(self) -> pd.DataFrame:
-        frames = [pd.read_parquet(self.path(k)) for k in sorted(self.done())]
+    def collect(self, flown: dict[int, pd.DataFrame] | None = None) -> pd.DataFrame:
+        """Every chunk's results, sorted by run: those of ``flown`` (chunk -> results of
+        the chunks just flown and written) as they are, the other chunk files read."""
+        flown = flown or {}
+        done = self.done() | set(flown)
+        frames = [flown[k] if k in flown else pd.read_parquet(self.path(k)) for k in sorted(done)]
         return pd.concat(frames, ignore_index=True).sort_values("run", ignore_index=True)
