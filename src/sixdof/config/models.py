@@ -465,6 +465,27 @@ class BatesConfig(StrictModel):
     case_inertia_kg_m2: InertiaConfig | None = None
 
     @model_validator(mode="after")
+    def _sizes(self) -> BatesConfig:
+        """Within what a rocket has (``config.preflight``'s bounds, checked here because
+        the grains are worked out before the scenario's plausibility check: a radius of
+        1e300 m raised OverflowError, a traceback)."""
+        from sixdof.config import preflight as pf
+
+        pf.check_sizes(
+            self,
+            {
+                "outer_radius_m": (0.5 * pf.MAX_DIAMETER_M, "m (a 15 m body; Saturn V is 10.1 m)"),
+                "height_m": pf.STATION_BOUND,
+                "spacing_m": pf.STATION_BOUND,
+                "aft_station_m": pf.STATION_BOUND,
+                "case_cg_m": pf.STATION_BOUND,
+                "density_kg_m3": pf.DENSITY_BOUND,
+                "case_kg": pf.MASS_BOUND,
+            },
+        )
+        return self
+
+    @model_validator(mode="after")
     def _core_inside(self) -> BatesConfig:
         if self.core_radius_m >= self.outer_radius_m:
             raise FieldProblem(

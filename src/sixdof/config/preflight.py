@@ -68,6 +68,9 @@ MAX_GRAVITY_M_S2 = 100.0
 ALTITUDE_RANGE_M = (-5000.0, 1e6)
 #: Vehicle stations, m from the base: Starship is 121 m long.
 MAX_STATION_M = 200.0
+#: Density of a material (BATES propellant, airframe, .ork materials), kg/m^3: osmium, the
+#: densest element, is 22590; more is a unit slip (g/cm^3 x 1e6) and overflows the masses.
+MAX_MATERIAL_DENSITY_KG_M3 = 3e4
 #: Aerodynamic coefficients: damping derivatives of slender rockets reach a few thousand.
 MAX_COEFFICIENT = 1e6
 #: Thrust misalignment, deg: real ones are a fraction of a degree.
@@ -175,6 +178,26 @@ def _bytes(n: float) -> str:
         if n >= size:
             return f"{n / size:.3g} {unit}"
     return f"{n / 1e3:.3g} kB"
+
+
+def check_sizes(model: object, bounds: dict[str, tuple[float, str]]) -> None:
+    """FieldProblem for the first attribute of ``model`` named in ``bounds`` (key ->
+    (bound, "unit (why)")) beyond +-bound; None values are skipped. For tables whose
+    values are worked with before the scenario's own check (a BATES motor's grains, a
+    structure's parts), where a unit slip would overflow first."""
+    from sixdof.errors import FieldProblem
+
+    for key, (bound, why) in bounds.items():
+        value = getattr(model, key)
+        if value is not None and abs(value) > bound:
+            raise FieldProblem(key, value, f"expected at most {bound:g} {why}")
+
+
+#: (bound, "unit (why)") of :func:`check_sizes` by quantity.
+STATION_BOUND = (MAX_STATION_M, "m (Starship is 121 m long)")
+DENSITY_BOUND = (MAX_MATERIAL_DENSITY_KG_M3, "kg/m^3 (osmium is 22590)")
+MASS_BOUND = (MAX_MASS_KG, "kg (Saturn V is 2.9e6 kg)")
+INERTIA_BOUND = (MAX_INERTIA_KG_M2, "kg m^2 (Saturn V in pitch is about 3e9)")
 
 
 def _above(key: str, value: float, bound: float, why: str, unit: str = "") -> list[Problem]:

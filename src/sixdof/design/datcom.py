@@ -107,7 +107,7 @@ def import_datcom(
         "b": refs["latref_m"] / d,
     }
     _convert(grid, factors, yaw_alpha_dot, out)
-    _check_finite(run, chosen, out)
+    _check_finite(run, chosen, out, grid)
     roll = conditions[0].flight.get("roll_deg", 0.0)
     if roll != 0.0:
         out.gaps.append(f"the case is rolled by {roll:g} deg; sixdof's table has no roll angle")
@@ -144,17 +144,24 @@ def import_datcom(
     return out
 
 
-def _check_finite(run: DatcomRun, case: Case, out: DatcomImport) -> None:
+def _check_finite(run: DatcomRun, case: Case, out: DatcomImport, grid: dict[str, Any]) -> None:
     """A coefficient sixdof would fly must have a value at every (Mach, alpha >= 0)."""
     for mapping in out.mappings:
         values = np.asarray(out.aero["coefficients"][mapping.sixdof], dtype=float)
         if not np.isfinite(values).all():
+            # name the first missing point: the label alone ("CN, CNA at alpha = 0") read
+            # as if alpha = 0 were missing when an alpha = 8 field was
+            first = np.argwhere(~np.isfinite(values))[0]
+            where = f"mach = {grid['mach'][first[0]]:g}"
+            if len(first) > 1:
+                where += f", alpha = {grid['alpha_deg'][first[1]]:g} deg"
             raise ScenarioError(
                 run.path,
                 f"case {case.number} {mapping.datcom}",
                 "NaN",
                 f"a printed value at every Mach and alpha >= 0 for {mapping.sixdof}; "
-                f"{int((~np.isfinite(values)).sum())} missing (blank or unreadable in the print)",
+                f"{int((~np.isfinite(values)).sum())} missing (blank or unreadable in the "
+                f"print), the first at {where}",
             )
 
 

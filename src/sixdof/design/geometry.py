@@ -419,6 +419,7 @@ class VehicleGeometry(StrictModel):
 
     @model_validator(mode="after")
     def _consistent(self) -> VehicleGeometry:
+        _check_sizes(self)
         _check_stack(self)
         n = self.nose
         if n.shape == "secant_ogive" and n.shape_parameter is not None:
@@ -522,6 +523,46 @@ def _radius_at(g: VehicleGeometry, xa: np.ndarray) -> np.ndarray:
     return np.where((xa < 0.0) | (xa > g.total_length_m), 0.0, r)
 
 
+def _sizes(g: VehicleGeometry) -> list[tuple[str, float]]:
+    """(key, value) of every length, diameter and station of the geometry, m."""
+    parts: list[tuple[str, object]] = [("nose", g.nose)]
+    parts += [(f"body[{i}]", p) for i, p in enumerate(g.body)]
+    parts += [(f"fins[{i}]", f) for i, f in enumerate(g.fins)]
+    parts += [(f"protuberances[{i}]", p) for i, p in enumerate(g.protuberances)]
+    out = [(k, v) for k, v in (("length_m", g.length_m), ("nozzle_exit_diameter_m",
+           g.nozzle_exit_diameter_m), ("roughness_m", g.roughness_m)) if v is not None]  # fmt: skip
+    for name, part in parts:
+        for key, value in part:
+            if key.endswith("_m") and isinstance(value, float):
+                out.append((f"{name}.{key}", value))
+            elif key in ("profile_m", "outline_m") and value:
+                out += [(f"{name}.{key}", v) for point in value for v in point]
+    return out
+
+
+def _check_sizes(g: VehicleGeometry) -> None:
+    """Every size within what a rocket has (``config.preflight``: diameters to 15 m,
+    lengths and stations to 200 m); beyond them, most often a unit slip, the methods'
+    arithmetic overflows (a span of 1e308 m raised OverflowError, a traceback)."""
+    from sixdof.config.preflight import MAX_DIAMETER_M, MAX_STATION_M
+
+    for key, value in _sizes(g):
+        bound, why = (
+            (MAX_DIAMETER_M, "Saturn V is 10.1 m; is it in millimetres?")
+            if key.endswith("diameter_m")
+            else (MAX_STATION_M, "Starship is 121 m long; is it in millimetres?")
+        )
+        if abs(value) > bound:
+            raise FieldProblem(key, value, f"expected at most {bound:g} m ({why})")
+    if g.total_length_m > MAX_STATION_M:
+        raise FieldProblem(
+            "nose.length_m",
+            g.nose.length_m,
+            f"the body stack adds up to {g.total_length_m:.6g} m; expected at most "
+            f"{MAX_STATION_M:g} m (Starship is 121 m long)",
+        )
+
+
 def _check_stack(g: VehicleGeometry) -> None:
     """Neighbouring parts must meet at the same diameter."""
     d_prev, key = g.nose_diameter_m, "nose.diameter_m"
@@ -559,6 +600,7 @@ def _check_fins(g: VehicleGeometry) -> None:
                 f"the root chord ({f.root_chord_m} m) runs past the base; expected >= "
                 f"{f.root_chord_m:g} m",
             )
+        _check_fin_roots(g, i, f)
         for j, (a, b) in enumerate(spans):
             if back < a and front > b:
                 raise FieldProblem(
@@ -567,6 +609,22 @@ def _check_fins(g: VehicleGeometry) -> None:
                     f"overlaps fins[{j}] (stations {b:g} to {a:g} m)",
                 )
         spans.append((front, back))
+
+
+def _check_fin_roots(g: VehicleGeometry, i: int, f: FinSet) -> None:
+    """The fins' root sections side by side fit around the body: count x thickness
+    below the circumference 2 pi r at the narrowest point of the root chord (a fin
+    thicker than that overlaps its neighbours: no such rocket)."""
+    x_le = g.total_length_m - f.root_le_station_m
+    r = float(np.min(g.radius_at(np.array([x_le, x_le + f.root_chord_m]))))
+    if f.count * f.thickness_m >= 2.0 * math.pi * r:
+        raise FieldProblem(
+            f"fins[{i}].thickness_m",
+            f.thickness_m,
+            f"{f.count} fin roots of that thickness do not fit around the body "
+            f"(circumference {2.0 * math.pi * r:.6g} m at the root); expected less than "
+            f"{2.0 * math.pi * r / f.count:.6g} m",
+        )
 
 
 def validate_geometry(

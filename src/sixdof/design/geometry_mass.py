@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Annotated, Any
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, model_validator
 
 from sixdof.config.models import FiniteFloat, NonNegativeFloat, PositiveFloat, StrictModel
 from sixdof.design.geometry import BodyTube, VehicleGeometry
@@ -35,6 +35,16 @@ class PointMass(StrictModel):
     ixx_kg_m2: NonNegativeFloat = 0.0
     iyy_kg_m2: NonNegativeFloat = 0.0
 
+    @model_validator(mode="after")
+    def _sizes(self) -> PointMass:
+        from sixdof.config import preflight as pf
+
+        bounds = {"mass_kg": pf.MASS_BOUND, "station_m": pf.STATION_BOUND}
+        pf.check_sizes(
+            self, {**bounds, "ixx_kg_m2": pf.INERTIA_BOUND, "iyy_kg_m2": pf.INERTIA_BOUND}
+        )
+        return self
+
 
 class StructureConfig(StrictModel):
     """Materials of the outer geometry, point masses and overrides (see module doc)."""
@@ -47,6 +57,28 @@ class StructureConfig(StrictModel):
     items: Annotated[list[PointMass], Field(max_length=200)] = Field(default_factory=list)
     mass_kg: PositiveFloat | None = None
     cg_m: FiniteFloat | None = None
+
+    @model_validator(mode="after")
+    def _sizes(self) -> StructureConfig:
+        """Within what a rocket has (``config.preflight``): the parts are weighed before
+        the scenario's own check, and a density of 1e308 gave NaN masses (four lines
+        naming derived keys instead of the one given)."""
+        from sixdof.config import preflight as pf
+
+        wall = (0.5 * pf.MAX_DIAMETER_M, "m (a 15 m body; Saturn V is 10.1 m)")
+        pf.check_sizes(
+            self,
+            {
+                "body_density_kg_m3": pf.DENSITY_BOUND,
+                "nose_density_kg_m3": pf.DENSITY_BOUND,
+                "fin_density_kg_m3": pf.DENSITY_BOUND,
+                "wall_m": wall,
+                "nose_wall_m": wall,
+                "mass_kg": pf.MASS_BOUND,
+                "cg_m": pf.STATION_BOUND,
+            },
+        )
+        return self
 
 
 def _fin_outline(fin: Any, n: int = 33) -> list[tuple[float, float]]:

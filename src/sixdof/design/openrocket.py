@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 import xml.etree.ElementTree as ET
 import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -146,6 +147,13 @@ def load_xml(path: str | Path) -> ET.Element:
         raise ScenarioError(
             path, None, None, f"cannot read ({exc.strerror}); expected {ORK_FILE}"
         ) from None
+    if data.startswith(b"PK\x03\x04") and not zipfile.is_zipfile(path):
+        raise ScenarioError(
+            path,
+            None,
+            None,
+            f"a damaged or truncated zip archive (no central directory); expected {ORK_FILE}",
+        )
     if zipfile.is_zipfile(path):
         with zipfile.ZipFile(path) as z:
             names = [n for n in z.namelist() if n.lower().endswith((".ork", ".xml"))]
@@ -156,7 +164,12 @@ def load_xml(path: str | Path) -> ET.Element:
                     None,
                     f"the archive holds no rocket.ork; expected {ORK_FILE}",
                 )
-            data = z.read("rocket.ork" if "rocket.ork" in names else names[0])
+            member = "rocket.ork" if "rocket.ork" in names else names[0]
+            try:
+                data = z.read(member)
+            except (zipfile.BadZipFile, zlib.error, EOFError, OSError) as exc:
+                why = f"the archive's {member} is damaged ({exc}); expected {ORK_FILE}"
+                raise ScenarioError(path, None, None, why) from None
     try:
         root = ET.fromstring(data)
     except ET.ParseError as exc:
@@ -204,6 +217,7 @@ class _Reader:
                 text,
                 "expected a finite number " + ("> 0" if positive else ">= 0"),
             )
+        _check_size(self, f"{where}/{tag}", text, value, _SIZE_BOUNDS.get(tag, "length"))
         return value
 
     def signed(self, el: ET.Element, tag: str, where: str, default: float = 0.0) -> float:
@@ -216,6 +230,7 @@ class _Reader:
             raise self.fail(f"{where}/{tag}", text, "expected a number") from None
         if not math.isfinite(value):
             raise self.fail(f"{where}/{tag}", text, "expected a finite number")
+        _check_size(self, f"{where}/{tag}", text, value, "length")
         return value
 
     def auto(self, el: ET.Element, tag: str) -> bool:
@@ -233,7 +248,29 @@ class _Reader:
             ) from None
         if not math.isfinite(d) or d < 0:
             raise self.fail(f"{where}/{tag}.density", d, "expected a finite density >= 0")
+        _check_size(self, f"{where}/{tag}.density", m.get("density"), d, "density")
         return d
+
+
+#: The kind of bound of a number element by tag (others are lengths, stations, angles).
+_SIZE_BOUNDS = {"mass": "mass", "overridemass": "mass"}
+_SIZE_BOUNDS |= dict.fromkeys(("fincount", "instancecount", "linecount"), "count")
+
+
+def _check_size(r: _Reader, key: str, text: Any, value: float, kind: str) -> None:
+    """Refuse a value beyond what any rocket has (``config.preflight``'s bounds; counts to
+    1000): the mass roll-up overflowed on a length of 1e308 (OverflowError, a traceback)
+    or wrote NaN into the scenario."""
+    from sixdof.config import preflight as pf
+
+    bound, why = {
+        "length": pf.STATION_BOUND,
+        "mass": pf.MASS_BOUND,
+        "density": (pf.MAX_MATERIAL_DENSITY_KG_M3, "(osmium is 22590 kg/m^3)"),
+        "count": (1000.0, ""),
+    }[kind]
+    if abs(value) > bound:
+        raise r.fail(key, text, f"expected at most {bound:g} {why}".rstrip())
 
 
 def read_ork(path: str | Path) -> Design:

@@ -207,9 +207,24 @@ def import_design(
     stack files are written."""
     import tomli_w
 
+    from sixdof.design.geometry import validate_geometry
     from sixdof.io.atomic import write_text_atomic
 
     d = read_ork(path)
+    geometries = [geometry_table(d, k) for k in range(len(d.stage_names))]
+    for k, geometry in enumerate(geometries):  # refused here, not when the scenario flies
+        key = "geometry" if len(geometries) == 1 else f"stack {k} geometry"
+        validate_geometry(geometry, str(path), key=key)
+    config_id = pick_config(d, config)
+    single = len(d.stage_names) == 1
+    ref = config_motor(d, config_id) if single else None
+    # found before anything is written: a missing motor leaves no stack file behind that
+    # the rerun with the right --motors would have to --overwrite
+    found = (
+        find_motor(motors, ref.manufacturer, ref.designation, str(path))
+        if ref is not None and motors is not None
+        else None
+    )
     out.mkdir(parents=True, exist_ok=True)
     written: list[Path] = []
     notes = list(d.notes)
@@ -222,19 +237,17 @@ def import_design(
             "airframe_dry_mass": _mass_table(
                 combine([i for s in range(k + 1) for i in d.masses.get(s, [])]), length
             ),
-            "geometry": geometry_table(d, k),
+            "geometry": geometries[k],
         }
         written.append(write_text_atomic(out / f"stack_{k}.toml", tomli_w.dumps(table)))
-    config_id = pick_config(d, config)
-    if len(d.stage_names) > 1:  # a [[stages]] scenario (openrocket_stages)
+    if ref is None:  # a [[stages]] scenario (openrocket_stages)
         from sixdof.design.openrocket_stages import write_stages_scenario
 
         return write_stages_scenario(d, motors, out, config_id, written, notes)
-    ref = config_motor(d, config_id)
     if motors is None:
         notes.append(f"motor {_motor_name(ref)}: give --motors DIR to write scenario.toml")
         return written, notes
-    motor, motor_path = write_motor_file(ref, motors, out, path)
+    motor, motor_path = write_motor_file(ref, motors, out, path, found)
     written.append(motor_path)
     scenario = scenario_table(d, config_id, motor, motor_path.name)
     recovery, recovery_notes = recovery_table(d, config_id, 0)
@@ -251,13 +264,15 @@ def import_design(
 
 
 def write_motor_file(
-    ref: MotorRef, motors: Path, out: Path, source: Path
+    ref: MotorRef, motors: Path, out: Path, source: Path, motor: MotorData | None = None
 ) -> tuple[MotorData, Path]:
-    """Find ``ref``'s motor in ``motors`` and write it into ``out`` as ``.eng`` (an ``.eng``
-    copied, an ``.rse`` converted); returns (motor, written path)."""
+    """Find ``ref``'s motor in ``motors`` (unless ``motor`` is the one found already) and
+    write it into ``out`` as ``.eng`` (an ``.eng`` copied, an ``.rse`` converted); returns
+    (motor, written path)."""
     from sixdof.io.thrust_curve import write_eng
 
-    motor = find_motor(motors, ref.manufacturer, ref.designation, str(source))
+    if motor is None:
+        motor = find_motor(motors, ref.manufacturer, ref.designation, str(source))
     if motor.path.suffix.lower() == ".eng":
         motor_path = out / motor.path.name
         shutil.copyfile(motor.path, motor_path)

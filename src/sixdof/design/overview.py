@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -88,7 +89,7 @@ def _from_ork(path: Path, motors: Path | None, config: str | None) -> DesignTabl
         _, notes = import_design(path, motors, Path(tmp), config)
         scenario = Path(tmp) / "scenario.toml"
         if scenario.is_file():
-            table = _from_scenario(scenario, "ork")
+            table = _imported(path, scenario, lambda: _from_scenario(scenario, "ork"))
             table.source = path
             table.notes[:0] = notes
             return table
@@ -102,6 +103,25 @@ def _from_ork(path: Path, motors: Path | None, config: str | None) -> DesignTabl
     d = validate_geometry(stack["geometry"], str(path)).max_diameter_m
     notes.append("no motor (give --motors DIR): the static margin is about the dry CG only")
     return DesignTable(path, "ork", aero, d, (float(dry["cg_m"]),), None, notes)
+
+
+def _imported(design: Path, scenario: Path, read: Callable[[], DesignTable]) -> DesignTable:
+    """``read()`` of the scenario imported from ``design`` into a temporary directory, its
+    errors naming the design (the temporary file is gone when the user reads them)."""
+    from sixdof.errors import ScenarioErrors
+
+    def named(e: ScenarioError) -> ScenarioError:
+        if e.file != str(scenario):
+            return e
+        key = f"(imported scenario) {e.key}" if e.key else "(imported scenario)"
+        return ScenarioError(design, key, e.value, e.expected)
+
+    try:
+        return read()
+    except ScenarioErrors as exc:
+        raise ScenarioErrors([named(e) for e in exc.errors]) from None
+    except ScenarioError as exc:
+        raise named(exc) from None
 
 
 def _from_datcom(path: Path) -> DesignTable:

@@ -571,12 +571,25 @@ def prediction_request(raw: dict[str, Any], path: str | Path | None) -> dict[str
     ref = aero.get(
         "reference_point_m", mass.get("cg_initial_m") if isinstance(mass, dict) else None
     )
+    key = "vehicle.aerodynamics.reference_point_m"
     if not isinstance(ref, (int, float)) or isinstance(ref, bool):
         raise ScenarioError(
             path,
-            "vehicle.aerodynamics.reference_point_m",
+            key,
             ref,
-            "a number (or give mass.cg_initial_m)",
+            "expected a number: the station the predicted moments are about (default "
+            "mass.cg_initial_m, which a [vehicle.mass.bates] motor computes only later)",
+        )
+    from sixdof.config.preflight import MAX_STATION_M
+
+    # the table is built about it before the scenario's check: NaN or 1e308 gave NaN or
+    # infinite damping tables (four lines naming derived coefficients)
+    if not abs(ref) <= MAX_STATION_M:
+        raise ScenarioError(
+            path,
+            key,
+            ref,
+            f"expected a station within +-{MAX_STATION_M:g} m (Starship is 121 m long)",
         )
     diameter = vehicle.get("reference_diameter_m")
     grid = {k: tuple(aero[k]) for k in ("mach", "alpha_deg") if isinstance(aero.get(k), list)}

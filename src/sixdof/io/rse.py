@@ -160,7 +160,13 @@ def _core(code: str) -> str:
 def motor_candidates(directory: Path) -> list[MotorData]:
     """Every motor of the ``.eng``/``.rse`` files under ``directory`` (recursively); a file
     that cannot be read is skipped (the lookup error lists what was searched)."""
+    return _scan(directory)[0]
+
+
+def _scan(directory: Path) -> tuple[list[MotorData], list[str]]:
+    """(motors, one line per file that could not be read) under ``directory``."""
     found: list[MotorData] = []
+    skipped: list[str] = []
     for p in sorted(directory.rglob("*")):
         suffix = p.suffix.lower()
         try:
@@ -168,9 +174,11 @@ def motor_candidates(directory: Path) -> list[MotorData]:
                 found.append(read_eng_motor(p))
             elif suffix == ".rse":
                 found.extend(read_rse(p))
-        except (ScenarioError, OSError, UnicodeDecodeError):
-            continue
-    return found
+        except ScenarioError as exc:
+            skipped.append(str(exc))
+        except (OSError, UnicodeDecodeError) as exc:
+            skipped.append(f"{p}: cannot read ({exc})")
+    return found, skipped
 
 
 def find_motor(directory: Path, manufacturer: str, designation: str, source: str) -> MotorData:
@@ -182,16 +190,19 @@ def find_motor(directory: Path, manufacturer: str, designation: str, source: str
             source, "--motors", str(directory), "expected a directory of .eng/.rse files"
         )
     maker, code = normal_maker(manufacturer), normal_designation(designation)
-    motors = [m for m in motor_candidates(directory) if normal_maker(m.manufacturer) == maker]
+    found, skipped = _scan(directory)
+    motors = [m for m in found if normal_maker(m.manufacturer) == maker]
     exact = [m for m in motors if normal_designation(m.designation) == code]
     near = [m for m in motors if _core(normal_designation(m.designation)) == _core(code)]
     if exact or near:
         return (exact or near)[0]
-    files = sorted({m.path.name for m in motor_candidates(directory)})
+    files = sorted({m.path.name for m in found})
+    # a file that could not be read may be the motor: say why, or the cause is lost
+    unread = f"; {len(skipped)} file(s) could not be read, first: {skipped[0]}" if skipped else ""
     raise ScenarioError(
         source,
         "motor",
         f"{manufacturer} {designation}",
         f"not found in {directory} (searched {len(files)} .eng/.rse files for maker "
-        f"'{maker}', designation '{code}' or '{_core(code)}*')",
+        f"'{maker}', designation '{code}' or '{_core(code)}*'{unread})",
     )

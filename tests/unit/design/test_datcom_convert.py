@@ -273,7 +273,8 @@ def test_a_coefficient_with_an_unreadable_value_is_refused_by_name(tmp_path):
     ]
     assert str(err.value) == (
         f"{path}: case 1 CN, CNA at alpha = 0 = 'NaN': a printed value at every Mach and "
-        "alpha >= 0 for cz_alpha; 1 missing (blank or unreadable in the print)"
+        "alpha >= 0 for cz_alpha; 1 missing (blank or unreadable in the print), the first "
+        "at mach = 2.36, alpha = 8 deg"
     )
 
 
