@@ -419,7 +419,6 @@ class VehicleGeometry(StrictModel):
 
     @model_validator(mode="after")
     def _consistent(self) -> VehicleGeometry:
-        _check_sizes(self)
         _check_stack(self)
         n = self.nose
         if n.shape == "secant_ogive" and n.shape_parameter is not None:
@@ -525,12 +524,12 @@ def _radius_at(g: VehicleGeometry, xa: np.ndarray) -> np.ndarray:
 
 def _sizes(g: VehicleGeometry) -> list[tuple[str, float]]:
     """(key, value) of every length, diameter and station of the geometry, m."""
-    parts: list[tuple[str, object]] = [("nose", g.nose)]
+    parts: list[tuple[str, StrictModel]] = [("nose", g.nose)]
     parts += [(f"body[{i}]", p) for i, p in enumerate(g.body)]
     parts += [(f"fins[{i}]", f) for i, f in enumerate(g.fins)]
     parts += [(f"protuberances[{i}]", p) for i, p in enumerate(g.protuberances)]
-    out = [(k, v) for k, v in (("length_m", g.length_m), ("nozzle_exit_diameter_m",
-           g.nozzle_exit_diameter_m), ("roughness_m", g.roughness_m)) if v is not None]  # fmt: skip
+    top = {"length_m": g.length_m, "nozzle_exit_diameter_m": g.nozzle_exit_diameter_m}
+    out = [(k, v) for k, v in (top | {"roughness_m": g.roughness_m}).items() if v is not None]
     for name, part in parts:
         for key, value in part:
             if key.endswith("_m") and isinstance(value, float):
@@ -543,7 +542,9 @@ def _sizes(g: VehicleGeometry) -> list[tuple[str, float]]:
 def _check_sizes(g: VehicleGeometry) -> None:
     """Every size within what a rocket has (``config.preflight``: diameters to 15 m,
     lengths and stations to 200 m); beyond them, most often a unit slip, the methods'
-    arithmetic overflows (a span of 1e308 m raised OverflowError, a traceback)."""
+    arithmetic overflows (a span of 1e308 m raised OverflowError, a traceback). Checked
+    on the files' way in (:func:`validate_geometry`); a model built in Python may be in
+    any unit (the coefficients do not depend on it)."""
     from sixdof.config.preflight import MAX_DIAMETER_M, MAX_STATION_M
 
     for key, value in _sizes(g):
@@ -636,10 +637,16 @@ def validate_geometry(
     from sixdof.errors import ScenarioError, ScenarioErrors
 
     try:
-        return validate_model(VehicleGeometry, raw, path)
+        g = validate_model(VehicleGeometry, raw, path)
+        _check_sizes(g)  # here, not in the model: the verification cases are in inches
     except ScenarioErrors as exc:
         errors = [
             ScenarioError(path, f"{key}.{e.key}" if e.key else key, e.value, e.expected)
             for e in exc.errors
         ]
         raise ScenarioErrors(errors) from None
+    except FieldProblem as exc:
+        raise ScenarioErrors(
+            [ScenarioError(path, f"{key}.{exc.key}", exc.value, exc.expected)]
+        ) from None
+    return g
