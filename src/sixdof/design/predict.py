@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from sixdof.design import boattail_limits
+from sixdof.design import boattail_limits, fin_limits
 from sixdof.design.damping import (
     alpha_dot_damping,
     body_pitch_rate_terms,
@@ -311,6 +311,7 @@ def predict_tables(
             "of the sharpened body"
         )
     notes.extend(boattail_limits.notes(g, mach))
+    notes.extend(fin_limits.notes(g))
     for note in notes:
         warnings.warn(note, UserWarning, stacklevel=3)
     regimes = tuple(_regime(mc) for mc in mach)
