@@ -617,7 +617,10 @@ def _check_fin_roots(g: VehicleGeometry, i: int, f: FinSet) -> None:
     below the circumference 2 pi r at the narrowest point of the root chord (a fin
     thicker than that overlaps its neighbours: no such rocket)."""
     x_le = g.total_length_m - f.root_le_station_m
-    r = float(np.min(g.radius_at(np.array([x_le, x_le + f.root_chord_m]))))
+    # the root's ends, a hair inside: a root ending at the base would read the radius
+    # beyond it (0) by an ulp of the stations
+    ends = x_le + f.root_chord_m * np.array([1e-9, 1.0 - 1e-9])
+    r = float(np.min(g.radius_at(ends)))
     if f.count * f.thickness_m >= 2.0 * math.pi * r:
         raise FieldProblem(
             f"fins[{i}].thickness_m",

@@ -240,3 +240,20 @@ def test_errors_of_an_imported_scenario_name_the_design(tmp_path: Path) -> None:
         f"{design}: (imported scenario) a = 1: x",
         "<scenario>: b = 2: y",
     ]
+
+
+@pytest.mark.parametrize("root", [0.0859, 0.03, 0.06, 0.07])
+def test_fins_ending_at_the_base_fit(root: float) -> None:
+    """The fin-root check reads the body radius inside the root: fins whose root ends at
+    the base (stations summed to an ulp past it) read radius 0 there and were refused
+    ("circumference 0 m"), e.g. the transonic-fin test's 57 mm bodies."""
+    from sixdof.design.geometry import VehicleGeometry
+
+    d = 0.057
+    fin = {"count": 4, "root_chord_m": root, "tip_chord_m": 0.03, "span_m": 0.05}
+    g = VehicleGeometry(
+        nose={"shape": "tangent_ogive", "length_m": 3 * d, "diameter_m": d},
+        body=[{"kind": "tube", "length_m": 12 * d, "diameter_m": d}],
+        fins=[fin | {"root_le_station_m": root, "thickness_m": 0.004}],
+    )
+    assert g.fins[0].root_le_station_m == root
