@@ -495,8 +495,7 @@ def normal_forces(
         part for i, f in enumerate(g.fins) for part in fin_loads(g, f, i, np.array(mach), a_ref, m)
     ]
     out = []
-    for j, mc in enumerate(mach):
-        body, slope = body_components(g, mc, a_ref, m)
+    for j, (body, slope) in enumerate(body_components(g, mach, a_ref, m)):
         parts = [*body, *(Component(name, float(c[j]), float(x[j])) for name, c, x in fins)]
         cna = sum(c.cn_alpha for c in parts)
         x_cp = sum(c.cn_alpha * c.x_cp for c in parts) / cna
@@ -505,15 +504,20 @@ def normal_forces(
 
 
 def body_components(
-    g: VehicleGeometry, mach: float, a_ref: float, m: Methods
-) -> tuple[list[Component], float]:
-    """(the body's components, clipped radius fraction) by the method set at ``mach``;
-    with ``body_transonic = "datcom"`` blended with DATCOM's transonic fairing
-    (``with_transonic_body``)."""
-    body, slope = _theory_body(g, mach, a_ref, m)
-    if m.body_transonic == "datcom":
-        body = with_transonic_body(g, body, mach, a_ref)
-    return body, slope
+    g: VehicleGeometry, mach: tuple[float, ...], a_ref: float, m: Methods
+) -> list[tuple[list[Component], float]]:
+    """(the body's components, clipped radius fraction) at each Mach number of ``mach`` by
+    the method set; with ``body_transonic = "datcom"`` blended with DATCOM's transonic
+    fairing (``with_transonic_body``; the fairing at all Mach numbers at once)."""
+    fair = tb.faired_body(g, np.array(mach)) if m.body_transonic == "datcom" else None
+    out = []
+    for j, mc in enumerate(mach):
+        body, slope = _theory_body(g, mc, a_ref, m)
+        if fair is not None:
+            w, cyl, bt = (float(v[j]) for v in fair)
+            body = with_transonic_body(g, body, w, cyl, bt, a_ref)
+        out.append((body, slope))
+    return out
 
 
 def _theory_body(
@@ -530,16 +534,15 @@ def _theory_body(
 
 
 def with_transonic_body(
-    g: VehicleGeometry, body: list[Component], mach: float, a_ref: float
+    g: VehicleGeometry, body: list[Component], w: float, cyl: float, bt: float, a_ref: float
 ) -> list[Component]:
-    """(1 - w) ``body`` + w (DATCOM's faired nose-cylinder-boattail,
+    """(1 - w) ``body`` + w (DATCOM's faired nose-cylinder-boattail of weight ``w``,
+    cylinder and boattail C_N_a ``cyl``, ``bt`` per rad on the nose's base area, from
     ``transonic_body.faired_body``): the nose's slender 2 A_N/A_ref at its slender CP, the
     cylinder's faired lift at the cylinder's mid-length, the boattail's at its slender CP;
     ``body`` unchanged where the fairing does not apply (w = 0)."""
-    fair = tb.faired_body(g, mach)
-    if fair is None:
+    if w == 0.0:
         return body
-    w, cyl, bt = fair
     p = tb.chart_body(g)
     assert p is not None  # faired_body checked it
     ratio = math.pi * g.nose_diameter_m**2 / 4.0 / a_ref

@@ -36,11 +36,13 @@ theory.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
 from sixdof.design.geometry import BodyTube, Transition, VehicleGeometry
-from sixdof.design.transonic_fin import chart
+from sixdof.design.memo import per_body
+from sixdof.design.transonic_fin import chart, interp
 
 #: Mach numbers of DATCOM's transonic fairing (its subsonic and supersonic ends).
 MACH_SUB, MACH_SUP = 0.6, 1.4
@@ -94,9 +96,10 @@ def boattail_chart(beta: float, fb: float, d_ratio: float) -> float:
     fineness ``fb`` = l_BT/d_1 and diameter ratio d_2/d_1 (Fig. 4.2.1.1-22A); beta -> 0
     gives slender-body theory's -2 (1 - (d2/d1)^2)."""
     x = fb / beta if beta > 0.0 else math.inf
-    return float(np.interp(x, _BOATTAIL_X, _BOATTAIL)) * (1.0 - d_ratio * d_ratio)
+    return interp(x, _BOATTAIL_X, _BOATTAIL) * (1.0 - d_ratio * d_ratio)
 
 
+@per_body  # asked at every Mach number of a table; the same for every run that keeps the body
 def chart_body(g: VehicleGeometry) -> dict[str, float] | None:
     """The chart parameters of the body, or None if it is not a nose, cylinders of the
     nose's diameter and at most one boattail: fn, fa, fb, d2/d1, the nose kind
@@ -159,25 +162,39 @@ def chart_cn_alpha(p: dict[str, float], mach: float) -> tuple[float, float]:
     return nc, bt
 
 
-def mach_weight(mach: float) -> float:
+def mach_weight(mach: Any) -> Any:
     """Weight of the faired value against the theory: 0 up to M 0.6 (the fairing starts
-    at the theory's own value there), 1 to M 1.2, smoothstep to 0 at M 1.5."""
-    if mach <= MACH_SUB or mach >= MACH_NONE:
-        return 0.0
-    u = min(max((mach - MACH_FULL) / (MACH_NONE - MACH_FULL), 0.0), 1.0)
-    return 1.0 - u * u * (3.0 - 2.0 * u)
+    at the theory's own value there), 1 to M 1.2, smoothstep to 0 at M 1.5 (``mach`` a
+    float or an array)."""
+    mach = np.asarray(mach, dtype=float)
+    u = np.clip((mach - MACH_FULL) / (MACH_NONE - MACH_FULL), 0.0, 1.0)
+    w = 1.0 - u * u * (3.0 - 2.0 * u)
+    return np.where((mach <= MACH_SUB) | (mach >= MACH_NONE), 0.0, w)[()]
 
 
-def faired_body(g: VehicleGeometry, mach: float) -> tuple[float, float, float] | None:
-    """(weight w, cylinder C_N_a, boattail C_N_a), per rad on the nose's base area, of
-    DATCOM's transonic fairing at ``mach``: t = (M - 0.6)/0.8 (held at 1 beyond M 1.4);
-    cylinder t (C_21(1.4) - 2), the excess of the nose-cylinder chart over the nose's 2;
-    boattail (1 - t) B_slender + t B_22(1.4). None where the body does not qualify or
-    w = 0. The nose's own 2 is unchanged."""
-    w = mach_weight(mach)
+@per_body  # the charts at M 1.4 hold for the whole table
+def _supersonic_end(g: VehicleGeometry) -> tuple[float, float]:
+    """(nose-cylinder, boattail) ``chart_cn_alpha`` at M 1.4 of a body that qualifies."""
     p = chart_body(g)
-    if w == 0.0 or p is None:
+    assert p is not None
+    return chart_cn_alpha(p, MACH_SUP)
+
+
+def faired_body(g: VehicleGeometry, mach: Any) -> tuple[Any, Any, Any] | None:
+    """(weight w, cylinder C_N_a, boattail C_N_a), per rad on the nose's base area, of
+    DATCOM's transonic fairing at ``mach`` (a float or an array; the values likewise):
+    t = (M - 0.6)/0.8 (held at 1 beyond M 1.4); cylinder t (C_21(1.4) - 2), the excess
+    of the nose-cylinder chart over the nose's 2; boattail (1 - t) B_slender + t
+    B_22(1.4). None where the body does not qualify; where w = 0 (the fairing does not
+    apply) the theory is kept. The nose's own 2 is unchanged."""
+    p = chart_body(g)
+    if p is None:
         return None
-    t = min((mach - MACH_SUB) / (MACH_SUP - MACH_SUB), 1.0)
-    nc_sup, bt_sup = chart_cn_alpha(p, MACH_SUP)
-    return w, t * (nc_sup - 2.0), (1.0 - t) * p["boattail_slender"] + t * bt_sup
+    mach = np.asarray(mach, dtype=float)
+    t = np.minimum((mach - MACH_SUB) / (MACH_SUP - MACH_SUB), 1.0)
+    nc_sup, bt_sup = _supersonic_end(g)
+    return (
+        mach_weight(mach),
+        (t * (nc_sup - 2.0))[()],
+        ((1.0 - t) * p["boattail_slender"] + t * bt_sup)[()],
+    )

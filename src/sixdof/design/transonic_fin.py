@@ -44,14 +44,16 @@ output's printed force-break Mach numbers and lift-slope table to its four digit
 
 from __future__ import annotations
 
+import bisect
+import functools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
-from scipy.interpolate import CubicHermiteSpline
 
 from sixdof.design.geometry import FinSet
+from sixdof.design.memo import per_shape
 
 #: Fig. 4.1.3.2-53A: force-break Mach number of an unswept wing, M_FB0, against t/c (%)
 #: (columns) for each aspect ratio (rows).
@@ -109,6 +111,17 @@ FIG_54C = (-0.04, 0.01, 0.075, 0.13, 0.15, 0.15)
 STEP_A, STEP_B, MACH_SUPERSONIC = 0.07, 0.14, 1.4
 
 
+def interp(x: float, xs: Sequence[float], fs: Sequence[float]) -> float:
+    """``np.interp(x, xs, fs)`` of one float, by the same operations as numpy's loop (bit
+    for bit: the value at a node, else the segment's slope times x - xs[j] plus fs[j]),
+    x held at the ends; without building arrays (a chart is read a few times per fin)."""
+    x = min(max(x, xs[0]), xs[-1])
+    j = bisect.bisect_right(xs, x) - 1
+    if j >= len(xs) - 1 or xs[j] == x:
+        return fs[min(j, len(xs) - 1)]
+    return (fs[j + 1] - fs[j]) / (xs[j + 1] - xs[j]) * (x - xs[j]) + fs[j]
+
+
 def chart(
     xs: tuple[float, ...],
     ys: tuple[float, ...],
@@ -117,12 +130,15 @@ def chart(
     y: float,
 ) -> float:
     """Bilinear interpolation of ``table[row y][column x]``, x and y held at the grid's
-    edges (charts are read, not extrapolated); every DATCOM chart of design/ is read
-    with it (``transonic_body`` too)."""
-    x = min(max(x, xs[0]), xs[-1])
+    edges (charts are read, not extrapolated): ``interp`` in x along the two rows about
+    y, then in y; every DATCOM chart of design/ is read with it (``transonic_body`` too)."""
     y = min(max(y, ys[0]), ys[-1])
-    rows = np.array([np.interp(x, xs, row) for row in table])
-    return float(np.interp(y, ys, rows))
+    j = bisect.bisect_right(ys, y) - 1
+    lo = interp(x, xs, table[min(j, len(ys) - 1)])
+    if j >= len(ys) - 1 or ys[j] == y:
+        return lo
+    hi = interp(x, xs, table[j + 1])
+    return (hi - lo) / (ys[j + 1] - ys[j]) * (y - ys[j]) + lo
 
 
 def force_break_mach(t_c: float, aspect: float, sweep_c2_rad: float) -> tuple[float, float]:
@@ -138,7 +154,7 @@ def break_factors(t_c: float, aspect: float) -> tuple[float, float, float]:
     tc = 100.0 * t_c
     k = chart(FIG_54A_TC, FIG_54A_A, FIG_54A, tc, aspect)
     a_c = chart(FIG_54B_TC, FIG_54B_A, FIG_54B, tc, aspect)
-    b_c = float(np.interp(tc, FIG_54C_TC, FIG_54C))
+    b_c = interp(tc, FIG_54C_TC, FIG_54C)
     w = min(max(aspect, 0.0), 1.0)
     return 1.0 + w * (k - 1.0), w * a_c, w * b_c
 
@@ -169,12 +185,53 @@ def datcom_points(
     return mach, cla, d_lo, d_hi
 
 
-def fair(mach: np.ndarray, cla: np.ndarray, d_lo: float, d_hi: float) -> CubicHermiteSpline:
-    """Cubic Hermite curve through the points with the given end slopes; interior slopes
-    the mean of the neighbouring secants, zero where they differ in sign (a peak)."""
+def fair_slopes(mach: np.ndarray, cla: np.ndarray, d_lo: float, d_hi: float) -> np.ndarray:
+    """Slopes d C_La/dM at the points of the fairing (``fair``): the given end slopes,
+    inside the mean of the neighbouring secants, zero where they differ in sign (a peak)."""
     s = np.diff(cla) / np.diff(mach)
     inner = np.where(s[:-1] * s[1:] > 0.0, 0.5 * (s[:-1] + s[1:]), 0.0)
-    return CubicHermiteSpline(mach, cla, np.concatenate([[d_lo], inner, [d_hi]]))
+    return np.concatenate([[d_lo], inner, [d_hi]])
+
+
+def hermite(knots: np.ndarray, values: np.ndarray, slopes: np.ndarray, at: Any) -> Any:
+    """Cubic Hermite curve through (knots, values) with ``slopes`` there, at ``at`` (a float
+    or an array; beyond the ends the end cubics continue), as scipy's
+    ``CubicHermiteSpline`` computes it (its polynomial coefficients on each interval
+    [k_j, k_j+1), the last closed, summed in the same order): the same floats without
+    building the spline object at every call."""
+    dx = np.diff(knots)
+    secant = np.diff(values) / dx
+    t = (slopes[:-1] + slopes[1:] - 2 * secant) / dx
+    c3, c2 = t / dx, (secant - slopes[:-1]) / dx - t
+    at = np.asarray(at, dtype=float)
+    j = np.clip(np.searchsorted(knots, at, side="right") - 1, 0, len(knots) - 2)
+    s = at - knots[j]
+    return (values[j] + slopes[j] * s + c2[j] * (s * s) + c3[j] * (s * s * s))[()]
+
+
+def fair(mach: np.ndarray, cla: np.ndarray, d_lo: float, d_hi: float) -> Callable[[Any], Any]:
+    """Cubic Hermite curve (``hermite``) through the points with the given end slopes;
+    interior slopes the mean of the neighbouring secants, zero where they differ in sign
+    (a peak): a function of Mach (a float or an array)."""
+    return functools.partial(hermite, mach, cla, fair_slopes(mach, cla, d_lo, d_hi))
+
+
+@per_shape  # a table asks for the slope of the same fin two or three times
+def datcom_fairing(fin: FinSet, second_order: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Mach numbers, slopes per rad, d C_La/dM) at the five points of the fin's fairing
+    (``datcom_points`` with the library's subsonic and supersonic slopes, ``fair_slopes``)."""
+    from sixdof.design import normal_force as nf
+
+    m_hi = max(MACH_SUPERSONIC, nf.supersonic_start_mach(fin))
+    mach, cla, d_lo, d_hi = datcom_points(
+        fin.thickness_m / fin.mac_m,
+        fin.aspect_ratio,
+        fin.midchord_sweep_rad,
+        lambda m: float(nf.fin_lift_slope_subsonic(fin, m)),
+        m_hi,
+        lambda m: float(nf.fin_lift_slope_supersonic(fin, m, second_order)),
+    )
+    return mach, cla, fair_slopes(mach, cla, d_lo, d_hi)
 
 
 def fin_lift_slope_datcom(fin: FinSet, mach: Any, second_order: bool) -> Any:
@@ -184,19 +241,10 @@ def fin_lift_slope_datcom(fin: FinSet, mach: Any, second_order: bool) -> Any:
     an array. t/c is the thickness over the mean aerodynamic chord."""
     from sixdof.design import normal_force as nf
 
-    m_hi = max(MACH_SUPERSONIC, nf.supersonic_start_mach(fin))
-    pts = datcom_points(
-        fin.thickness_m / fin.mac_m,
-        fin.aspect_ratio,
-        fin.midchord_sweep_rad,
-        lambda m: float(nf.fin_lift_slope_subsonic(fin, m)),
-        m_hi,
-        lambda m: float(nf.fin_lift_slope_supersonic(fin, m, second_order)),
-    )
-    curve = fair(*pts)
-    m_lo = float(pts[0][0])
+    knots, cla, slopes = datcom_fairing(fin, second_order)
+    m_lo, m_hi = float(knots[0]), float(knots[-1])
     mach = np.asarray(mach, dtype=float)
     sub = nf.fin_lift_slope_subsonic(fin, np.minimum(mach, m_lo))
     sup = nf.fin_lift_slope_supersonic(fin, np.maximum(mach, m_hi), second_order)
-    mid = curve(np.clip(mach, m_lo, m_hi))
+    mid = hermite(knots, cla, slopes, np.clip(mach, m_lo, m_hi))
     return np.where(mach <= m_lo, sub, np.where(mach >= m_hi, sup, mid))[()]
