@@ -84,24 +84,6 @@ def moments_at(mach: float) -> tuple[float, float, float, float]:
     )
 
 
-def turned_mach(mach: float, theta: float) -> float:
-    """``drag.expanded_mach`` (the Mach number after a Prandtl-Meyer turn through theta,
-    rad; < 0 a compression) by safeguarded Newton on nu(M), to 1e-13 in nu: the same
-    root, about a tenth of the bisection's cost (the march asks at every trial)."""
-    nu = drag.prandtl_meyer(mach) + theta
-    lo, hi = (mach, 50.0) if theta >= 0.0 else (1.0, mach)
-    m = mach
-    for _ in range(50):
-        b = math.sqrt(max(m * m - 1.0, 0.0))
-        f = drag.prandtl_meyer(m) - nu
-        if abs(f) < 1e-13:
-            break
-        lo, hi = (m, hi) if f < 0.0 else (lo, m)
-        step = f * m * (1.0 + _K * m * m) / b if b > 0.0 else math.inf
-        m = m - step if lo < m - step < hi else 0.5 * (lo + hi)
-    return m
-
-
 def layer_areas(r: float, a_theta: float, mach: float) -> tuple[float, float]:
     """(A*, delta) in (m^2, m) of a 1/7-power layer of momentum area ``a_theta`` on a wall
     of radius ``r`` at edge Mach ``mach``: delta from 2 pi (r th1 delta + th2 delta^2) =
@@ -166,7 +148,7 @@ def _element(
     the march's state and element answer, the momentum area at xb). ``hold``: the
     displacement area held through the pressure change instead (the direct step's)."""
     xa, ra, xb, rb = wall
-    new, elem = drag.recompression_element(mach, state, xa, r_eff, xb, y, first, turned_mach)
+    new, elem = drag.recompression_element(mach, state, xa, r_eff, xb, y, first)
     m_turn, m_end = elem[4], new[0]
     a = a_theta if hold else grow_through(a_theta, ra, state[0], m_turn)
     ds = math.hypot(xb - xa, ra - rb)
@@ -318,6 +300,6 @@ def thickens_at_corner(mach: float, dx: float, dr: float, r: float, a_theta: flo
     than it met it (the momentum integral through the Prandtl-Meyer turn): where it does
     the coupled march is posed (the corner smeared downstream); where it thins, the
     interaction would reach upstream (``boattail_viscous``'s held layer is used)."""
-    m_turn = turned_mach(mach, math.atan2(dr, dx))
+    m_turn = drag.expanded_mach(mach, math.atan2(dr, dx))
     after = layer_areas(r, grow_through(a_theta, r, mach, m_turn), m_turn)[0]
     return a_theta > 0.0 and after > layer_areas(r, a_theta, mach)[0]

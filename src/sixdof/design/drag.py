@@ -10,7 +10,7 @@ exit area); the incidence factor of the axial force (``incidence_factor``).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -336,13 +336,12 @@ def recompression_element(
     xb: float,
     rb: float,
     first: bool,
-    turn: Callable[[float, float], float] | None = None,
 ) -> tuple[tuple[float, float, float, float], tuple[float, float, float, float, float]]:
     """One straight element (xa, ra)-(xb, rb) (m) of ``boattail_recompression``'s march
     at free-stream Mach ``mach``: from ``state`` = (local Mach, p/p_inf, dp/ds, inclination
     rad) at its fore end, before the corner there, the Prandtl-Meyer turn (always on the
-    ``first`` element; ``turn`` the Mach number after it, ``expanded_mach`` unless given)
-    and TR 1328's gradient, then the exponential relaxation along it.
+    ``first`` element; ``expanded_mach``) and TR 1328's gradient, then the exponential
+    relaxation along it.
     Returns the state at its aft end and (c = p_a - p_2, rate = (dp/ds)_2/c, length,
     sin(inclination), local Mach just behind the turn): p(s) = 1 - c exp(-rate s)."""
     k = 0.5 * (GAMMA - 1.0)
@@ -353,7 +352,7 @@ def recompression_element(
     theta = math.atan2(dr, dx)
     length = math.hypot(dx, dr)
     if theta != theta_prev or first:
-        m2 = (turn or expanded_mach)(m_loc, theta - theta_prev)
+        m2 = expanded_mach(m_loc, theta - theta_prev)
         p2 = p0 / (1.0 + k * m2 * m2) ** e
         w = _omega(m_loc) / _omega(m2)
         b2 = _b_factor(m2, p2)
@@ -391,15 +390,45 @@ def prandtl_meyer(mach: float) -> float:
     return math.sqrt(g) * math.atan(b / math.sqrt(g)) - math.atan(b)
 
 
+#: The largest Mach number after an expansion (``expanded_mach``): p/p_inf < 1e-6 there.
+MACH_EXPANDED_MAX = 50.0
+EPS = float(np.finfo(float).eps)
+#: Hall's closed-form inverse of nu (gamma = 1.4): M = (1 + A y + B y^2 + C y^3) /
+#: (1 + D y + E y^2), y = (nu/nu_max)^(2/3) (I. M. Hall, "Inversion of the Prandtl-Meyer
+#: relation", Aeronautical Journal 79, 1975, p. 417): within 0.06 % of M over M 1-50.
+_HALL = (1.3604, 0.0962, -0.5127, -0.6722, -0.3278)
+
+
 def expanded_mach(mach: float, theta: float) -> float:
     """Mach number after a Prandtl-Meyer turn through theta (rad; < 0 an isentropic
-    compression): nu(M2) = nu(M) + theta, by bisection on the monotone nu."""
+    compression): the root of nu(M2) = nu(M) + theta in [M, 50] (an expansion) or
+    [1, M] (a compression), or its end where it has none (50 at the vacuum limit, 1 where
+    a compression turns the flow sonic). Newton's method on nu from Hall's closed form
+    (``_HALL``), dnu/dM = beta/(M (1 + (g-1)/2 M^2)), kept inside the bracket of the root
+    that each residual narrows (a step leaving it bisects instead), to full double
+    precision: until a step is below 4 units in the last place (2-4 steps)."""
     nu = prandtl_meyer(mach) + theta
-    lo, hi = (mach, 50.0) if theta >= 0.0 else (1.0, mach)
-    for _ in range(60):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if prandtl_meyer(mid) < nu else (lo, mid)
-    return 0.5 * (lo + hi)
+    lo, hi = (mach, MACH_EXPANDED_MAX) if theta >= 0.0 else (1.0, mach)
+    if nu >= prandtl_meyer(hi):
+        return hi
+    if nu <= prandtl_meyer(lo):
+        return lo
+    a, b, c, d, e = _HALL
+    y = (nu / bs.NU_MAX) ** (2.0 / 3.0)
+    m = (1.0 + y * (a + y * (b + y * c))) / (1.0 + y * (d + y * e))
+    m = m if lo < m < hi else 0.5 * (lo + hi)
+    k = 0.5 * (GAMMA - 1.0)
+    for _ in range(200):  # a bisection where Newton leaves the bracket: ends by 2^-200
+        f = prandtl_meyer(m) - nu
+        if f == 0.0:
+            return m
+        lo, hi = (m, hi) if f < 0.0 else (lo, m)
+        step = m - f * m * (1.0 + k * m * m) / math.sqrt(m * m - 1.0)
+        new = step if lo < step < hi else 0.5 * (lo + hi)
+        if abs(new - m) <= 4.0 * EPS * m:
+            return new
+        m = new
+    return m
 
 
 def expansion_pressure(mach: float, theta: float) -> float:

@@ -17,8 +17,6 @@ from sixdof.design.drag import (
     GAMMA,
     boattail_recompression,
     boattail_suction,
-    expanded_mach,
-    prandtl_meyer,
     skin_friction_coefficient,
     transition_drag,
 )
@@ -178,17 +176,12 @@ def test_march_element_by_element_and_without_a_layer() -> None:
         assert r_eff == rs and areas == [0.0] * 41
 
 
-def test_newton_turn_and_tabulated_moments() -> None:
-    """``turned_mach`` (Newton) against ``drag.expanded_mach`` (bisection), turns of -0.3
-    to 0.5 rad at M 1.01-6: 1e-12. The moments on the 0.01 Mach grid against
-    ``profile_moments`` between the nodes, M 0-8: 1e-5 (linear interpolation's h^2/8
-    times the moments' curvature); the layer's areas invert (``momentum_area_of``, 1e-12)
-    and give ``displacement_radius`` (1e-5)."""
-    for mach in (1.01, 1.2, 1.5, 2.0, 3.0, 4.63, 6.0):
-        for turn in (-0.3, -0.1, -0.01, 0.0, 0.01, 0.1, 0.26, 0.5):
-            if prandtl_meyer(mach) + turn > 1e-3:
-                want = expanded_mach(mach, turn)
-                assert bc.turned_mach(mach, turn) == pytest.approx(want, rel=1e-12)
+def test_tabulated_moments() -> None:
+    """The moments on the 0.01 Mach grid against ``profile_moments`` between the nodes,
+    M 0-8: 1e-5 (linear interpolation's h^2/8 times the moments' curvature); the layer's
+    areas invert (``momentum_area_of``, 1e-12) and give ``displacement_radius`` (1e-5).
+    (The march's turns are ``drag.expanded_mach``'s, tested against a bracketing root
+    finder in test_expanded_mach.py.)"""
     for mach in [0.005 + 0.0137 * i for i in range(584)]:
         for got, want in zip(bc.moments_at(mach), bv.profile_moments(mach), strict=True):
             assert got == pytest.approx(want, rel=1e-5)
