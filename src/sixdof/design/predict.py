@@ -405,43 +405,34 @@ def moment_sigma_parts(aerodynamics: dict[str, Any], name: str) -> tuple[np.ndar
 
 
 def _shape(values: list[Any], na: int, name: str) -> list[Any]:
-    """Per-Mach values -> the table layout: Mach only if na == 1, else [mach][alpha]
-    (pitch and axial terms) or [mach][alpha][beta] (side terms depend on beta)."""
+    """Per-Mach values -> the table layout: Mach only if na == 1, else [mach][alpha][beta]
+    (pitch and axial terms repeated over beta, rate terms over both; side terms vary with
+    beta): ``_layout``'s array at full size, as nested lists of the same floats."""
+    full = (len(values),) if na == 1 else (len(values), na, na)
+    return np.broadcast_to(_layout(values, na, name), full).tolist()  # type: ignore[no-any-return]
+
+
+def _layout(values: list[Any], na: int, name: str) -> np.ndarray:
+    """Per-Mach values (a float or a list over alpha each) as an array: [mach] (Mach only,
+    na == 1), else [mach][alpha] broadcast over beta (pitch terms; rate and roll terms
+    also over alpha), [mach][alpha][beta] for the side terms (varying with beta) and the
+    axial terms (at index ``_total(i, j)``)."""
     if na == 1:
-        return [v[0] if isinstance(v, list) else v for v in values]
-    out = []
-    for v in values:
-        row = v if isinstance(v, list) else [v] * na
-        if name in ("cy_beta", "cn_beta"):
-            out.append([list(row) for _ in range(na)])  # [alpha][beta]: varies with beta
-        elif name in ("cx0", "cx0_coast"):
-            out.append([[row[_total(i, j, na)] for j in range(na)] for i in range(na)])
-        else:
-            out.append([[x] * na for x in row])  # varies with alpha
-    return out
+        return np.array([v[0] if isinstance(v, list) else v for v in values], dtype=float)
+    rows = np.array([v if isinstance(v, list) else [v] * na for v in values], dtype=float)
+    if name in ("cy_beta", "cn_beta"):
+        return np.broadcast_to(rows[:, None, :], (rows.shape[0], na, na))
+    if name in ("cx0", "cx0_coast"):
+        return rows[:, np.maximum.outer(np.arange(na), np.arange(na))]  # _total(i, j, na)
+    return rows[:, :, None]
 
 
 def coefficient_arrays(tables: Tables) -> dict[str, np.ndarray]:
     """The coefficients of ``tables`` as arrays holding the values of :func:`_shape`'s
-    tables, by element: [mach] (Mach only), else [mach][alpha] broadcast over beta (pitch
-    terms; rate and roll terms also over alpha), [mach][alpha][beta] for the side terms
-    (varying with beta) and the axial terms (at index ``_total(i, j)``): the same floats,
-    laid out without nested lists (a campaign run's packed table, ``geometry_runs``)."""
+    tables (``_layout``, broadcast where a table repeats a value): the same floats, laid
+    out without nested lists (a campaign run's packed table, ``geometry_runs``)."""
     na = len(tables.alpha_deg)
-    out: dict[str, np.ndarray] = {}
-    total = np.maximum.outer(np.arange(na), np.arange(na))  # _total(i, j, na)
-    for name, values in tables.per_mach.items():
-        if na == 1:
-            out[name] = np.array([v[0] if isinstance(v, list) else v for v in values])
-            continue
-        rows = np.array([v if isinstance(v, list) else [v] * na for v in values])
-        if name in ("cy_beta", "cn_beta"):
-            out[name] = np.broadcast_to(rows[:, None, :], (rows.shape[0], na, na))
-        elif name in ("cx0", "cx0_coast"):
-            out[name] = rows[:, total]
-        else:
-            out[name] = rows[:, :, None]
-    return out
+    return {name: _layout(values, na, name) for name, values in tables.per_mach.items()}
 
 
 def _total(i: int, j: int, na: int) -> int:
