@@ -139,8 +139,11 @@ def _sonic_bridge_roll(
     mach = np.asarray(mach, dtype=float)
     slender = slender_roll(g, fin, a_ref, d_ref)
     strip = strip_roll(g, fin, np.minimum(mach, 1.0), a_ref, d_ref, second_order, transonic)
-    full = strip_roll_tip_cone(g, fin, np.maximum(mach, m_sup), a_ref, d_ref, second_order)
-    high = strip_roll_tip_cone(g, fin, m_sup, a_ref, d_ref, second_order)
+    # every Mach number held at m_sup or above, and m_sup itself, in one call
+    at = np.append(np.maximum(mach, m_sup), m_sup)
+    both = strip_roll_tip_cone(g, fin, at, a_ref, d_ref, second_order)
+    full = [v[:-1].reshape(mach.shape) for v in both]
+    high = [v[-1] for v in both]
     w = (mach - 1.0) / (m_sup - 1.0)
     out = []
     for a, b, hi, sup in zip(strip, slender, high, full, strict=True):
