@@ -199,10 +199,22 @@ def hermite(knots: np.ndarray, values: np.ndarray, slopes: np.ndarray, at: Any) 
     ``CubicHermiteSpline`` computes it (its polynomial coefficients on each interval
     [k_j, k_j+1), the last closed, summed in the same order): the same floats without
     building the spline object at every call."""
+    return _hermite_at((knots, values, slopes, *_hermite_coefficients(knots, values, slopes)), at)
+
+
+def _hermite_coefficients(
+    knots: np.ndarray, values: np.ndarray, slopes: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """(quadratic, cubic) coefficients of each interval's cubic in s = M - k_j (scipy's)."""
     dx = np.diff(knots)
     secant = np.diff(values) / dx
     t = (slopes[:-1] + slopes[1:] - 2 * secant) / dx
-    c3, c2 = t / dx, (secant - slopes[:-1]) / dx - t
+    return (secant - slopes[:-1]) / dx - t, t / dx
+
+
+def _hermite_at(curve: tuple[np.ndarray, ...], at: Any) -> Any:
+    """``hermite`` from (knots, values, slopes, quadratic, cubic coefficients)."""
+    knots, values, slopes, c2, c3 = curve
     at = np.asarray(at, dtype=float)
     j = np.clip(np.searchsorted(knots, at, side="right") - 1, 0, len(knots) - 2)
     s = at - knots[j]
@@ -217,9 +229,10 @@ def fair(mach: np.ndarray, cla: np.ndarray, d_lo: float, d_hi: float) -> Callabl
 
 
 @per_shape  # a table asks for the slope of the same fin two or three times
-def datcom_fairing(fin: FinSet, second_order: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(Mach numbers, slopes per rad, d C_La/dM) at the five points of the fin's fairing
-    (``datcom_points`` with the library's subsonic and supersonic slopes, ``fair_slopes``)."""
+def datcom_fairing(fin: FinSet, second_order: bool) -> tuple[np.ndarray, ...]:
+    """The fin's fairing: (Mach numbers, slopes per rad, d C_La/dM) at its five points
+    (``datcom_points`` with the library's subsonic and supersonic slopes, ``fair_slopes``)
+    and its intervals' quadratic and cubic coefficients (``hermite``)."""
     from sixdof.design import normal_force as nf
 
     m_hi = max(MACH_SUPERSONIC, nf.supersonic_start_mach(fin))
@@ -231,7 +244,8 @@ def datcom_fairing(fin: FinSet, second_order: bool) -> tuple[np.ndarray, np.ndar
         m_hi,
         lambda m: float(nf.fin_lift_slope_supersonic(fin, m, second_order)),
     )
-    return mach, cla, fair_slopes(mach, cla, d_lo, d_hi)
+    slopes = fair_slopes(mach, cla, d_lo, d_hi)
+    return mach, cla, slopes, *_hermite_coefficients(mach, cla, slopes)
 
 
 def fin_lift_slope_datcom(fin: FinSet, mach: Any, second_order: bool) -> Any:
@@ -241,10 +255,10 @@ def fin_lift_slope_datcom(fin: FinSet, mach: Any, second_order: bool) -> Any:
     an array. t/c is the thickness over the mean aerodynamic chord."""
     from sixdof.design import normal_force as nf
 
-    knots, cla, slopes = datcom_fairing(fin, second_order)
-    m_lo, m_hi = float(knots[0]), float(knots[-1])
+    curve = datcom_fairing(fin, second_order)
+    m_lo, m_hi = float(curve[0][0]), float(curve[0][-1])
     mach = np.asarray(mach, dtype=float)
     sub = nf.fin_lift_slope_subsonic(fin, np.minimum(mach, m_lo))
     sup = nf.fin_lift_slope_supersonic(fin, np.maximum(mach, m_hi), second_order)
-    mid = hermite(knots, cla, slopes, np.clip(mach, m_lo, m_hi))
+    mid = _hermite_at(curve, np.clip(mach, m_lo, m_hi))
     return np.where(mach <= m_lo, sub, np.where(mach >= m_hi, sup, mid))[()]
