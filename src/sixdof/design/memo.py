@@ -56,12 +56,14 @@ def per_shape(fn: F) -> F:
 
     @functools.wraps(fn)
     def remembered(*args: Any) -> Any:
-        key = tuple(_key(a) for a in args)
+        key = tuple(map(_key, args))
         hit = cache.get(key)
-        if hit is not None and all(
-            a is b for a, b in zip(hit[0], args, strict=True) if isinstance(b, BaseModel)
-        ):
-            return hit[1]
+        if hit is not None:  # the same objects, not only their ids (held, so not reused)
+            for a, b in zip(hit[0], args, strict=True):
+                if a is not b and isinstance(b, BaseModel):
+                    break
+            else:
+                return hit[1]
         value = _read_only(fn(*args))
         if len(cache) >= SIZE:
             cache.pop(next(iter(cache)))
@@ -82,7 +84,7 @@ def per_body(fn: F) -> F:
 
     @functools.wraps(fn)
     def remembered(g: Any, *args: Any) -> Any:
-        key = (body_key(g), *(_key(a) for a in args))
+        key = (body_key(g), *map(_key, args))
         if key not in cache:
             if len(cache) >= SIZE:
                 cache.pop(next(iter(cache)))
