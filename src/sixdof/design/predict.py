@@ -409,7 +409,7 @@ def _shape(values: list[Any], na: int, name: str) -> list[Any]:
     (pitch and axial terms repeated over beta, rate terms over both; side terms vary with
     beta): ``_layout``'s array at full size, as nested lists of the same floats."""
     full = (len(values),) if na == 1 else (len(values), na, na)
-    return np.broadcast_to(_layout(values, na, name), full).tolist()  # type: ignore[no-any-return]
+    return np.broadcast_to(_layout(values, na, name), full).tolist()
 
 
 def _layout(values: list[Any], na: int, name: str) -> np.ndarray:
