@@ -21,6 +21,7 @@ from sixdof.cli_common import (
     prepare_out_dir,
     read_flight_output,
     remove_created,
+    warning_lines,
 )
 from sixdof.cli_export import ExportOption, export, formats_or_fail, write_flight_maps
 from sixdof.cli_identify import compare, identify
@@ -90,25 +91,67 @@ def load_or_fail(path: Path) -> Scenario:
 
 @app.command()
 def fly(
-    scenario: Annotated[Path, typer.Argument(help="scenario TOML file")],
+    scenario: Annotated[
+        Path, typer.Argument(help="scenario TOML file, or an OpenRocket .ork design (--motors)")
+    ],
     out: Annotated[Path, typer.Option("--out", "-o", help="output directory")] = Path("out"),
     plots: Annotated[bool, typer.Option("--plots", help="also write the PNG figures")] = False,
     overwrite: Annotated[
         bool, typer.Option("--overwrite", help="replace the results already in --out")
     ] = False,
     export_maps: ExportOption = "",
+    motors: Annotated[
+        Path | None, typer.Option("--motors", help="an .ork's motor files (.eng/.rse)")
+    ] = None,
+    config: Annotated[
+        str | None,
+        typer.Option("--config", help="an .ork's motor configuration: id, name or motor"),
+    ] = None,
 ) -> None:
     """Fly SCENARIO; write trajectory.csv/.parquet and summary.json into --out (and
     trajectory.kml/.geojson with --export).
 
-    An --out holding earlier results is refused unless --overwrite is given."""
+    An OpenRocket .ork is imported first as by `sixdof ork` (--motors, --config), into
+    --out/scenario/, and that scenario flown. An --out holding earlier results is refused
+    unless --overwrite is given."""
+    formats = formats_or_fail(export_maps)
+    with warning_lines():  # the predictions' notes as warning: lines
+        if scenario.suffix.lower() == ".ork":
+            from sixdof.cli_ork import import_to_fly
+
+            scenario, created = import_to_fly(scenario, motors, config, out, overwrite)
+            loaded = load_or_fail(scenario)
+        else:
+            for key, value in (("--motors", motors), ("--config", config)):
+                if value is not None:
+                    fail(
+                        ScenarioError(
+                            scenario, key, str(value),
+                            "only for an OpenRocket .ork design; a scenario names its "
+                            "motor in [vehicle.motor]",
+                        )
+                    )  # fmt: skip
+            loaded = load_or_fail(scenario)
+            created = prepare_out_dir(out, FLY_RESULTS, overwrite)
+        fly_loaded(loaded, scenario, out, plots, overwrite, formats, created)
+
+
+def fly_loaded(
+    loaded: Scenario,
+    scenario: Path,
+    out: Path,
+    plots: bool,
+    overwrite: bool,
+    formats: tuple[str, ...],
+    created: list[Path],
+) -> None:
+    """Fly the loaded ``scenario`` into ``out`` (checked by ``prepare_out_dir``, which
+    created ``created``): the results, the summary line, the flight's warnings, the exit
+    code of a failed or incomplete flight."""
     import sixdof
     from sixdof.compile_notice import warn_if_compiling
     from sixdof.recovery import print_warnings
 
-    formats = formats_or_fail(export_maps)
-    loaded = load_or_fail(scenario)
-    created = prepare_out_dir(out, FLY_RESULTS, overwrite)
     if loaded.stages is not None:  # a multi-stage vehicle: every body (docs/stages.md)
         from sixdof.cli_stages import fly_staged
 
@@ -168,7 +211,8 @@ def check(scenario: Annotated[Path, typer.Argument(help="scenario TOML file")]) 
     from sixdof.config.preflight import check_before_flight
     from sixdof.guidance_window import preflight_warnings
 
-    loaded = load_or_fail(scenario)
+    with warning_lines():
+        loaded = load_or_fail(scenario)
     try:
         check_before_flight(loaded, record=True, source=scenario)
     except (ScenarioError, ScenarioErrors) as exc:

@@ -3,13 +3,12 @@ and figures of every coefficient, to check before flying (docs/aerodynamics.md Â
 
 from __future__ import annotations
 
-import warnings
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from sixdof.cli_common import cli_errors, fail, prepare_out_dir, remove_created
+from sixdof.cli_common import cli_errors, fail, prepare_out_dir, remove_created, warning_lines
 from sixdof.errors import ScenarioError, ScenarioErrors
 
 if TYPE_CHECKING:
@@ -46,16 +45,12 @@ def aero(
     from sixdof.design.overview import load_design, margin_vs_mach, margin_vs_time
 
     try:
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
+        with warning_lines():
             table = load_design(design, motors, config)
     except (ScenarioError, ScenarioErrors) as exc:
         fail(exc)
     except OSError as exc:
         fail(ScenarioError(design, None, None, f"cannot read ({exc.strerror or exc})"))
-    for item in caught:
-        if issubclass(item.category, UserWarning):
-            typer.echo(f"warning: {item.message}", err=True)
     created = prepare_out_dir(out, AERO_RESULTS, overwrite)
     by_mach = margin_vs_mach(table)
     by_time = None

@@ -13,6 +13,7 @@ import os
 import signal
 import sys
 import tempfile
+import warnings
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
@@ -66,6 +67,28 @@ def exit_at_interrupt(created: Sequence[Path]) -> Iterator[None]:
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
+
+
+@contextlib.contextmanager
+def warning_lines() -> Iterator[None]:
+    """Every UserWarning raised inside (a geometry prediction's ``Prediction.warnings``:
+    ``design.fin_limits``, ``design.boattail_limits``, ...; a DATCOM import's) printed on
+    stderr as a ``warning: TEXT`` line when it is raised, once per text, as
+    ``sixdof.recovery.print_warnings`` prints a flight's; other warnings as before."""
+    seen: set[str] = set()
+    shown = warnings.showwarning
+
+    def show(message: Warning | str, category: type[Warning], *args: Any, **kw: Any) -> None:
+        if not issubclass(category, UserWarning):
+            shown(message, category, *args, **kw)
+        elif str(message) not in seen:
+            seen.add(str(message))
+            typer.echo(f"warning: {message}", err=True)
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("always", UserWarning)  # dedup by text here, not by location
+        warnings.showwarning = show
+        yield
 
 
 def os_error(exc: OSError, path: str | Path | None = None, doing: str = "cannot write") -> str:

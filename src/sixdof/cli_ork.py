@@ -1,8 +1,11 @@
 """``sixdof ork DESIGN.ork --motors DIR --out DIR``: an OpenRocket design -> a scenario
-that ``sixdof fly`` flies (docs/openrocket.md)."""
+that ``sixdof fly`` flies; and the import of ``sixdof fly DESIGN.ork`` (docs/openrocket.md)."""
 
 from __future__ import annotations
 
+import os
+import shutil
+import tempfile
 from pathlib import Path
 from typing import Annotated
 
@@ -43,3 +46,63 @@ def ork(
         typer.echo(f"note: {note}")
     for path in written:
         typer.echo(f"wrote {path}")
+
+
+#: The directory of ``sixdof fly DESIGN.ork --out OUT`` that holds the imported scenario.
+FLY_SCENARIO_DIR = "scenario"
+
+
+def import_to_fly(
+    design: Path, motors: Path | None, config: str | None, out: Path, overwrite: bool
+) -> tuple[Path, list[Path]]:
+    """``sixdof fly DESIGN.ork``'s import: ``import_design`` (as ``sixdof ork``) into
+    OUT/scenario/, to be flown as ``sixdof fly OUT/scenario/scenario.toml``. OUT is checked
+    first (``prepare_out_dir``: earlier flight results or an earlier import there are kept
+    unless ``overwrite``); the import is staged in a directory inside OUT and its files
+    moved into OUT/scenario/ only once it is whole, so an import that fails or is
+    interrupted leaves nothing behind. Returns (the scenario file, directories created)."""
+    from sixdof.cli_common import FLY_RESULTS, remove_created
+    from sixdof.design.openrocket_flight import import_design
+
+    if motors is None:
+        fail(
+            ScenarioError(
+                design, "--motors", None,
+                "expected the directory of the design's motor files (.eng/.rse) to fly it: "
+                "sixdof fly DESIGN.ork --motors DIR --out OUT",
+            )
+        )  # fmt: skip
+    target = out / FLY_SCENARIO_DIR
+    held = (*FLY_RESULTS, *(f"{FLY_SCENARIO_DIR}/{name}" for name in ORK_RESULTS))
+    created = prepare_out_dir(out, held, overwrite)
+    made_target = not target.exists()
+    staging = Path(tempfile.mkdtemp(prefix=".import-", dir=out))
+    try:
+        with cli_errors():
+            try:
+                written, notes = import_design(design, motors, staging, config, shown=target)
+            except (ScenarioError, ScenarioErrors) as exc:
+                fail(exc)
+            if target.exists() and not target.is_dir():
+                fail(ScenarioError(target, None, None, "is a file; expected a directory"))
+            target.mkdir(exist_ok=True)
+            moved = [target / p.name for p in written]
+            for source, dest in zip(written, moved, strict=True):
+                os.replace(source, dest)
+    except BaseException:  # typer.Exit of an error line or of Ctrl-C (cli_errors)
+        shutil.rmtree(staging, ignore_errors=True)
+        if made_target:
+            shutil.rmtree(target, ignore_errors=True)
+        remove_created(created)
+        raise
+    staging.rmdir()
+    for note in notes:
+        typer.echo(f"note: {note}")
+    for path in moved:
+        typer.echo(f"wrote {path}")
+    scenario = target / "scenario.toml"
+    typer.echo(
+        f"imported {design.name} into {target}; to edit it and fly it again: "
+        f"sixdof fly {scenario} --out DIR"
+    )
+    return scenario, created

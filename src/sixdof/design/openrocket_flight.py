@@ -198,11 +198,13 @@ def launch_table(d: Design, config_id: str) -> dict[str, Any]:
 
 
 def import_design(
-    path: Path, motors: Path | None, out: Path, config: str | None
+    path: Path, motors: Path | None, out: Path, config: str | None, shown: Path | None = None
 ) -> tuple[list[Path], list[str]]:
     """Write ``out``/scenario.toml and the motor file (single stage, ``motors`` given), or
     ``out``/stack_K.toml per stack of stages 0..K (always: its geometry, the dry mass of
     stage K alone and of the whole stack, CGs as stations from that stack's base).
+    ``shown``: the directory the files are for, named in scenario.toml's ``# fly:`` line
+    (default ``out``; ``sixdof fly DESIGN.ork`` imports into a staging directory first).
     Returns (written, notes); a multi-stage design raises the one-line refusal after its
     stack files are written."""
     import tomli_w
@@ -243,7 +245,7 @@ def import_design(
     if ref is None:  # a [[stages]] scenario (openrocket_stages)
         from sixdof.design.openrocket_stages import write_stages_scenario
 
-        return write_stages_scenario(d, motors, out, config_id, written, notes)
+        return write_stages_scenario(d, motors, out, config_id, written, notes, shown)
     if motors is None:
         notes.append(f"motor {_motor_name(ref)}: give --motors DIR to write scenario.toml")
         return written, notes
@@ -254,9 +256,8 @@ def import_design(
     notes.extend(recovery_notes)
     if recovery is not None:
         scenario["vehicle"]["recovery"] = recovery
-    text = (
-        f"# {path.name} -> sixdof ({motor.path.name})\n# fly: sixdof fly {out / 'scenario.toml'}\n"
-    )
+    fly = (shown or out) / "scenario.toml"
+    text = f"# {path.name} -> sixdof ({motor.path.name})\n# fly: sixdof fly {fly}\n"
     written.append(
         write_text_atomic(out / "scenario.toml", text + tomli_w.dumps(_finite(scenario)))
     )

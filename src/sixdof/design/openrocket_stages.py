@@ -234,10 +234,11 @@ def stages_table(
 
 def write_stages_scenario(
     d: Design, motors: Path | None, out: Path, config_id: str, written: list[Path],
-    notes: list[str],
+    notes: list[str], shown: Path | None = None,
 ) -> tuple[list[Path], list[str]]:  # fmt: skip
     """Write ``out``/scenario.toml ([[stages]]) and each stage's motor file (``motors``
-    given; without it a note names the motors). Returns (written, notes)."""
+    given; without it a note names the motors); ``shown`` as for ``import_design``.
+    Returns (written, notes)."""
     import tomli_w
 
     from sixdof.io.atomic import write_text_atomic
@@ -255,7 +256,8 @@ def write_stages_scenario(
         found[s] = (ref, motor, motor_path.name)
     scenario, more = stages_table(d, config_id, found)
     notes.extend(more)
-    text = f"# {d.path.name} -> sixdof ([[stages]])\n# fly: sixdof fly {out / 'scenario.toml'}\n"
+    fly = (shown or out) / "scenario.toml"
+    text = f"# {d.path.name} -> sixdof ([[stages]])\n# fly: sixdof fly {fly}\n"
     written.append(
         write_text_atomic(out / "scenario.toml", text + tomli_w.dumps(_finite(scenario)))
     )
