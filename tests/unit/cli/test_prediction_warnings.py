@@ -1,0 +1,80 @@
+"""A geometry prediction's warnings (``Prediction.warnings``: here ``design.fin_limits``'
+thick fin) reach the user of ``sixdof fly`` and ``sixdof check`` as one ``warning: ...``
+line each on stderr, as ``sixdof aero`` and a flight's own warnings print them. Before,
+they were Python's ``.../predict.py:NNN: UserWarning: ...`` lines (and, under a caller
+that records warnings, nothing at all)."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from typer.testing import CliRunner
+
+from sixdof.cli import app
+
+REPO = Path(__file__).resolve().parents[3]
+
+#: t = 0.05 m fins on a 0.1 m body: t/c = 0.05 / 0.15556 = 0.321 > 0.14 (fin_limits).
+THICK = """
+name = "thick fins"
+[launch]
+elevation_deg = 80.0
+rail_length_m = 3.0
+[vehicle]
+reference_diameter_m = 0.1
+[vehicle.mass]
+initial_kg = 12.0
+propellant_kg = 3.0
+cg_initial_m = 0.9
+cg_burnout_m = 1.0
+inertia_initial_kg_m2 = { xx = 0.02, yy = 2.5, zz = 2.5 }
+[vehicle.motor]
+time_s = [0.0, 0.1, 2.9, 3.0]
+thrust_n = [0.0, 1500.0, 1500.0, 0.0]
+[vehicle.geometry]
+nose = { shape = "von_karman", length_m = 0.4, diameter_m = 0.1 }
+nozzle_exit_diameter_m = 0.05
+[[vehicle.geometry.body]]
+kind = "tube"
+length_m = 1.6
+diameter_m = 0.1
+[[vehicle.geometry.fins]]
+count = 4
+root_chord_m = 0.2
+tip_chord_m = 0.1
+span_m = 0.1
+sweep_m = 0.1
+root_le_station_m = 0.2
+thickness_m = 0.05
+"""
+
+PREFIX = "warning: fins[0]: thickness ratio t/c = 0.321 (thickness_m = 0.05 over"
+
+
+def _scenario(tmp_path: Path) -> Path:
+    path = tmp_path / "thick.toml"
+    path.write_text(THICK)
+    return path
+
+
+def test_fly_prints_the_prediction_warning_once(tmp_path: Path) -> None:
+    r = CliRunner().invoke(app, ["fly", str(_scenario(tmp_path)), "--out", str(tmp_path / "o")])
+    assert r.exit_code == 0, r.output
+    lines = r.stderr.splitlines()
+    assert sum(x.startswith(PREFIX) for x in lines) == 1, r.stderr
+    assert "UserWarning" not in r.stderr and "predict.py" not in r.stderr
+    assert all(x.startswith(("warning: ", "compiling")) for x in lines), r.stderr
+
+
+def test_check_in_a_shell_prints_warning_lines_only(tmp_path: Path) -> None:
+    """The console command (Python's own warning display not replaced by a test runner)."""
+    env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
+    command = [sys.executable, "-m", "sixdof.cli", "check", str(_scenario(tmp_path))]
+    done = subprocess.run(command, capture_output=True, text=True, env=env, timeout=600)
+    assert done.returncode == 0, done.stderr
+    lines = done.stderr.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(PREFIX), done.stderr
+    assert "t/c <= 0.14" in lines[0]
