@@ -68,3 +68,44 @@ def notes(g: VehicleGeometry, mach: Sequence[float]) -> list[str]:
             "(a real flow separates earlier)"
         )
     return out
+
+
+def closing_notes(g: VehicleGeometry, mach: Sequence[float], a_ref: float) -> list[str]:
+    """One line per boattail of ``g`` that closes almost to a point: its aft radius r_1
+    smaller than the displacement thickness of the body's boundary layer there,
+    r_eff - r_1 (``boattail_viscous.displacement_radius`` of the momentum area the body
+    ahead carries into the boattail, ``momentum_area_at``) at every Mach number of
+    ``mach`` (the test is against the thinnest of them: the most lenient).
+
+    The boattail and base methods assume attached flow to the boattail's end and a base
+    there: the subsonic boattail and base drag put the base pressure (Fleeman, McCoy's
+    MC DRAG) on the wall's base area pi r_1^2, which vanishes with r_1, and the TR 1328
+    march follows the wall to r_1 (its corner gradient grows as 1/r). A tail closing
+    inside its own boundary layer has no such flow: the flow leaves it ahead of the end
+    and the wake behind is at least the displacement body's base pi r_eff^2 (twice the
+    wall's diameter or more), not the vanishing base the table has. The table is still
+    given (it stays finite and continuous as r_1 -> 0); the line says it is outside the
+    methods. A motor's exit needs a base (``nozzle_exit_diameter_m`` <= the base is
+    checked when the geometry is read), so this is a glider's or a model's tail."""
+    from sixdof.design.boattail_viscous import displacement_radius, momentum_area_at
+
+    out: list[str] = []
+    for j, part in enumerate(g.body):
+        if not isinstance(part, Transition) or part.aft_diameter_m >= part.fore_diameter_m:
+            continue
+        r1 = 0.5 * part.aft_diameter_m
+        thickness = {
+            mc: displacement_radius(r1, momentum_area_at(g, j, mc, a_ref), mc) - r1 for mc in mach
+        }
+        top = min(thickness, key=thickness.__getitem__, default=None)
+        if top is not None and r1 < (displacement := thickness[top]):
+            out.append(
+                f"body[{j}] (boattail): aft_diameter_m = {part.aft_diameter_m:g}: the "
+                f"boattail closes almost to a point, its end radius {r1:.3g} m inside the "
+                f"boundary layer's displacement thickness there ({displacement:.3g} m at "
+                f"mach = {top:g}); the boattail and base drag methods assume attached flow "
+                "to a base (the base pressure on its vanishing area, the TR 1328 march to "
+                "the tip), so the tail's pressure and wake drag are outside them (a real "
+                "flow separates ahead of the end)"
+            )
+    return out

@@ -311,6 +311,7 @@ def predict_tables(
             "of the sharpened body"
         )
     notes.extend(boattail_limits.notes(g, mach))
+    notes.extend(boattail_limits.closing_notes(g, mach, a_ref))
     notes.extend(fin_limits.notes(g))
     for note in notes:
         warnings.warn(note, UserWarning, stacklevel=3)
