@@ -36,10 +36,12 @@ def _fail(exc: Exception) -> None:
 
 
 def _load(campaign: Path) -> Any:
+    from sixdof.cli_common import warning_lines
     from sixdof.dispersion.sampling import load_campaign
 
     try:
-        return load_campaign(campaign)
+        with warning_lines():  # the nominal prediction's notes as warning: lines
+            return load_campaign(campaign)
     except (ScenarioError, ScenarioErrors) as exc:
         _fail(exc)
 

@@ -78,3 +78,20 @@ def test_check_in_a_shell_prints_warning_lines_only(tmp_path: Path) -> None:
     lines = done.stderr.splitlines()
     assert len(lines) == 1 and lines[0].startswith(PREFIX), done.stderr
     assert "t/c <= 0.14" in lines[0]
+
+
+def test_mc_run_in_a_shell_prints_the_nominal_prediction_warning_line(tmp_path: Path) -> None:
+    """A campaign on the same design: the nominal prediction's note, not Python's display."""
+    campaign = tmp_path / "campaign.toml"
+    campaign.write_text(
+        f'name = "thick"\nscenario = "{_scenario(tmp_path).name}"\nseed = 1\nruns = 2\n'
+        "chunk_size = 2\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(REPO / "src")}
+    command = [sys.executable, "-m", "sixdof.cli", "mc", "run", str(campaign)]
+    command += ["--out", str(tmp_path / "mc")]
+    done = subprocess.run(command, capture_output=True, text=True, env=env, timeout=600)
+    assert done.returncode == 0, done.stderr
+    lines = [x for x in done.stderr.splitlines() if x.startswith("warning: ")]
+    assert len(lines) == 1 and lines[0].startswith(PREFIX), done.stderr
+    assert "UserWarning" not in done.stderr and "predict.py" not in done.stderr
