@@ -246,10 +246,17 @@ def _boattail_suction(
     ``mach`` where ``sup`` (0 elsewhere), by the method set's march, one Mach number at a
     time: ``boattail_suction`` or ``boattail_pressure``, with the boundary layer
     ``boattail_viscous.displaced_boattail_suction`` or
-    ``boattail_coupled.grown_boattail_suction``."""
+    ``boattail_coupled.grown_boattail_suction``; ``"characteristics"`` (unless the layer
+    is grown, which is coupled to the march)
+    ``boattail_characteristics.characteristics_boattail_suction``."""
     at = [float(mc) for mc in mach[sup]]
-    second_order = m.boattail == "second_order"
-    if second_order and m.boattail_boundary_layer:
+    second_order = m.boattail in ("second_order", "characteristics")
+    if m.boattail == "characteristics" and not m.boattail_layer_growth:
+        from sixdof.design.boattail_characteristics import characteristics_boattail_suction
+
+        layer_on = m.boattail_boundary_layer
+        values = [characteristics_boattail_suction(g, j, mc, ring, a_ref, layer_on) for mc in at]
+    elif second_order and m.boattail_boundary_layer:
         from sixdof.design.boattail_coupled import grown_boattail_suction
         from sixdof.design.boattail_viscous import displaced_boattail_suction
 

@@ -58,7 +58,9 @@ class Methods(StrictModel):
     crossflow: bool = True
     fin_edge_drag: bool = True
     base_pressure: Literal["fleeman", "mcdrag"] = "mcdrag"
-    boattail: Literal["simple_wave", "second_order"] = "second_order"
+    #: supersonic boattail pressure: the simple wave, TR 1328's second-order march, or
+    #: the method of characteristics on a conical boattail (boattail_characteristics)
+    boattail: Literal["simple_wave", "second_order", "characteristics"] = "characteristics"
     body_pitch_rate: bool = (
         True  # the body's own pitch-rate loading (damping.body_pitch_rate_terms)
     )
