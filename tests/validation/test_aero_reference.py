@@ -110,21 +110,22 @@ def test_arcas_robin_by_regime() -> None:
     assert (len(checks), passed) == (ARCAS_GATED, ARCAS_PASSED)
 
 
-ARCAS_GATED, ARCAS_PASSED = 106, 80
+ARCAS_GATED, ARCAS_PASSED = 106, 82
 
 
 def test_arcas_robin_forebody_axial_force() -> None:
     """Forebody C_A (friction + wave + fin pressure, TN D-4013/4014), measured to the
     boattail's end (the lip's face at the base pressure taken off, ``cases.
-    arcas_measured_forebody``): 29 of 44 gated points pass (24 with the supersonic
-    boattail suction on the bare wall instead of the displacement body; 20 with the lip's
-    face left in; 13 with Fleeman's cone correlation on the nose); the supersonic fins-off
-    points stay 3-21 % high (docs §6.7, verification/aero/arcas_axial.py)."""
+    arcas_measured_forebody``): 31 of 44 gated points pass (29 with TR 1328's march for
+    the boattail instead of the method of characteristics; 24 with the march on the bare
+    wall instead of the displacement body; 20 with the lip's face left in; 13 with
+    Fleeman's cone correlation on the nose); the supersonic fins-off points stay 3-17 %
+    high (docs §6.7, verification/aero/arcas_axial.py)."""
     checks = [c for c in cases.arcas_checks() if c.gated and c.quantity == "forebody CA"]
     assert (len(checks), sum(c.passes for c in checks)) == (44, ARCAS_CA_PASSED)
 
 
-ARCAS_CA_PASSED = 29
+ARCAS_CA_PASSED = 31
 
 
 def test_arcas_robin_body_alone_supersonic() -> None:

@@ -96,21 +96,30 @@ def test_boattail_march_agrees_with_mcdrag_in_its_range() -> None:
 
 @needs_data
 def test_layer_grown_through_the_boattail_option() -> None:
-    """``Methods.boattail_layer_growth`` (design/boattail_coupled.py; docs §6.7): the
-    Arcas forebody C_A gated points, 31 of 44 pass with it against the default's 29
-    (fins off short M 1.8 and 2.3 come in; fins off short M 1.5 and long M 1.8 stay out,
-    the layer there barely thickens through the expansion); no point drops out, fins on
-    stay within 8 % at M >= 1.5. Not the default: the long - short increment fins off at
-    M 3.96 then misses the 0.008 gate of ``test_friction_of_the_extra_cylinder_supersonic``
-    (0.0088: the grown layer takes 0.0026 more off the long model's boattail than the
-    short one's, against 0.0010 with the held layer)."""
+    """``Methods.boattail_layer_growth`` (design/boattail_coupled.py, coupled to TR 1328's
+    march; docs §6.7): the Arcas forebody C_A gated points, 31 of 44 pass with it against
+    the held layer's 29 on the same march (fins off short M 1.8 and 2.3 come in; fins off
+    short M 1.5 and long M 1.8 stay out, the layer there barely thickens through the
+    expansion); no point drops out, fins on stay within 8 % at M >= 1.5; but the
+    long - short increment fins off at M 3.96 then misses the 0.008 gate of
+    ``test_friction_of_the_extra_cylinder_supersonic`` (0.0088: the grown layer takes
+    0.0026 more off the long model's boattail than the short one's, against 0.0010 with
+    the held layer). The default since (the method of characteristics on the held
+    layer's displacement body, design/boattail_characteristics.py) brings the same two
+    points in, leaves the same two out and keeps that gate."""
+    march = Methods(boattail="second_order")
     grown = Methods(boattail_layer_growth=True)
-    ca = [c for c in cases.arcas_checks(grown) if c.gated and c.quantity == "forebody CA"]
-    base = [c for c in cases.arcas_checks() if c.gated and c.quantity == "forebody CA"]
-    assert (len(ca), sum(c.passes for c in ca), sum(c.passes for c in base)) == (44, 31, 29)
-    assert all(g.passes for g, b in zip(ca, base, strict=True) if b.passes)
-    misses = {(c.case, c.mach) for c in ca if c.mach >= 1.5 and not c.passes}
-    assert misses == {("Arcas Robin short, fins off", 1.5), ("Arcas Robin long, fins off", 1.8)}
+
+    def forebody(m: Methods) -> list[cases.Check]:
+        return [c for c in cases.arcas_checks(m) if c.gated and c.quantity == "forebody CA"]
+
+    ca, base, default = forebody(grown), forebody(march), forebody(Methods())
+    counts = (len(ca), sum(c.passes for c in ca), sum(c.passes for c in base))
+    assert counts + (sum(c.passes for c in default),) == (44, 31, 29, 31)
+    assert all(g.passes and d.passes for g, b, d in zip(ca, base, default, strict=True) if b.passes)
+    misses = {("Arcas Robin short, fins off", 1.5), ("Arcas Robin long, fins off", 1.8)}
+    for checks in (ca, default):
+        assert {(c.case, c.mach) for c in checks if c.mach >= 1.5 and not c.passes} == misses
     on = [c for c in ca if c.mach >= 1.5 and "fins on" in c.case]
     assert len(on) == 11 and max(abs(c.error) for c in on) < 0.08
     worst = max(

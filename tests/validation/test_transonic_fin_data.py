@@ -30,13 +30,13 @@ def _gated(checks: list[cases.Check]) -> dict[tuple[str, str, float], cases.Chec
 
 
 def test_arcas_with_datcom_slope_against_the_bridge() -> None:
-    """Arcas gated points: 80 of 106 with DATCOM's slope against the bridge's 79; the one
+    """Arcas gated points: 82 of 106 with DATCOM's slope against the bridge's 81; the one
     that moves is short fins-on M 1.0 C_N (-0.214 -> -0.174, tolerance 0.186), none out;
     short M 1.2 stays in (-0.070 -> -0.149 against 0.176), long M 1.0 stays out
     (-0.277 -> -0.238), long M 1.2 -0.004 -> -0.084; CP 13 of 18 either way."""
     old, new = _gated(cases.arcas_checks(BRIDGE)), _gated(cases.arcas_checks())
-    assert sum(c.passes for c in old.values()) == 79
-    assert sum(c.passes for c in new.values()) == 80
+    assert sum(c.passes for c in old.values()) == 81
+    assert sum(c.passes for c in new.values()) == 82
     changed = {k for k in old if old[k].passes != new[k].passes}
     assert changed == {(SHORT, "CN", 1.0)}
     assert not old[(SHORT, "CN", 1.0)].passes and new[(SHORT, "CN", 1.0)].passes

@@ -9,7 +9,8 @@ Arcas Robin, so nothing here comes from the TN D-4013/4014 data:
   Fig. 3: Van Dyke's second-order theory for a conical boattail behind a semi-infinite
   cylinder, C_D on the cylinder's cross-section (read at each legible curve, +-0.001 at
   M 1.5, +-0.0007 at 2.5, +-0.0005 at 3.5 and 4.5). Against ``drag.boattail_recompression``
-  on the wall (no layer).
+  on the wall (no layer) and against ``boattail_characteristics.boattail_cp_characteristics``
+  (the method of characteristics, the default since this comparison).
 * ``MEASURED``: measured boattail pressure drag (the boattail's surface only, jet off,
   alpha 0, on the cylinder's cross-section) behind a cylinder, with the boundary-layer
   thickness at the boattail's start the reports state (delta/d): Cortright & Schroeder,
@@ -18,8 +19,9 @@ Arcas Robin, so nothing here comes from the TN D-4013/4014 data:
   (M 1.83 and 2.2, fig. 12, transition fixed); Moskowitz & Jack, NACA RM E54B11, 1954
   (M 3.12, fig. 4; delta not stated, 0.1 d assumed); Cubbage, NACA RM L57B21, 1957 (M 1.2
   and 1.28, figs. 7-9, delta about 0.2 d). Against the default build-up's boattail term
-  (``drag.transition_drag``: the march on the displacement body), on a body whose run
-  ahead gives that delta.
+  (``drag.transition_drag``: the characteristics on the displacement body), and with
+  ``Methods(boattail="second_order")`` (TR 1328's march, the former default), on a body
+  whose run ahead gives that delta.
 
 All values as read from the reports' figures by nrdptel/hpr-sim
 (``validation/fixtures/aero/measured-boattails.json``, commit 6b8c285a, each with its
@@ -37,6 +39,7 @@ from typing import NamedTuple
 from scipy.optimize import brentq
 
 from sixdof.design import boattail_viscous
+from sixdof.design.boattail_characteristics import boattail_cp_characteristics
 from sixdof.design.drag import boattail_recompression, transition_drag
 from sixdof.design.geometry import VehicleGeometry
 from sixdof.design.normal_force import Methods
@@ -133,6 +136,13 @@ def march_drag(mach: float, area_ratio: float, half_angle: float) -> float:
     return -boattail_recompression(mach, (0.0, length), (0.5, r1)) * (1.0 - area_ratio)
 
 
+def characteristics_drag(mach: float, area_ratio: float, half_angle: float) -> float:
+    """As ``march_drag`` by the method of characteristics (``boattail_cp_characteristics``)."""
+    r1 = 0.5 * math.sqrt(area_ratio)
+    length = van_dyke_length_cal(area_ratio, half_angle)
+    return -boattail_cp_characteristics(mach, 0.5, r1, length) * (1.0 - area_ratio)
+
+
 def body(b: Boattail, run_cal: float) -> VehicleGeometry:
     """A 3-calibre tangent ogive and a cylinder to ``run_cal`` calibres, then ``b``."""
     return VehicleGeometry(
@@ -171,25 +181,26 @@ def predicted(b: Boattail, m: Methods | None = None) -> float:
 
 
 def main() -> None:
-    bare = Methods(boattail_boundary_layer=False)
+    march = Methods(boattail="second_order")
     print("| source | M | l/d | d_b/d | half angle | delta/d | measured | predicted | "
-          "bare wall | error | flow |")  # fmt: skip
-    print("| --- " * 11 + "|")
+          "error | TR 1328 march | error | flow |")  # fmt: skip
+    print("| --- " * 12 + "|")
     for b in MEASURED:
-        p = predicted(b)
+        p, q = predicted(b), predicted(b, march)
         print(
             f"| {b.source} | {b.mach:g} | {b.length_cal:g} | {b.base_cal:g} | "
             f"{half_angle_deg(b.length_cal, b.base_cal):.1f} | {b.delta_cal:g} | {b.cd:.4f} | "
-            f"{p:.4f} | {predicted(b, bare):.4f} | {p / b.cd - 1.0:+.0%} | "
+            f"{p:.4f} | {p / b.cd - 1.0:+.0%} | {q:.4f} | {q / b.cd - 1.0:+.0%} | "
             f"{'attached' if b.attached else 'separated'} |"
         )
-    print("\n| M | area ratio | half angle | l/d | Van Dyke (TN 2972) | march, wall | error |")
-    print("| --- " * 7 + "|")
+    print("\n| M | area ratio | half angle | l/d | Van Dyke (TN 2972) | characteristics | "
+          "error | TR 1328 march | error |")  # fmt: skip
+    print("| --- " * 9 + "|")
     for mach, ar, theta, cd in VAN_DYKE:
-        p = march_drag(mach, ar, theta)
+        c, p = characteristics_drag(mach, ar, theta), march_drag(mach, ar, theta)
         print(
             f"| {mach:g} | {ar:g} | {theta} | {van_dyke_length_cal(ar, theta):.2f} | "
-            f"{cd:.4f} | {p:.4f} | {p / cd - 1.0:+.1%} |"
+            f"{cd:.4f} | {c:.4f} | {c / cd - 1.0:+.1%} | {p:.4f} | {p / cd - 1.0:+.1%} |"
         )
 
 

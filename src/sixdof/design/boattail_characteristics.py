@@ -15,10 +15,12 @@ length s along each characteristic:
 (nu the Prandtl-Meyer angle, mu = asin(1/M)); each unit process takes the coefficients
 and directions as the mean of its two ends, one predictor and two corrector passes
 (second order in the net's spacing). The pressure is isentropic from the free stream's
-total pressure (no shock forms on the boattails checked: the wall's C+ compression waves
-are checked not to cross before the boattail's end; if they do, the march stops and the
-call raises). With r0 -> infinity the relations lose their right-hand sides and the wall
-pressure is the simple wave's, ``drag.expansion_pressure``, exactly.
+total pressure: no shock forms on the boattails checked; where the net folds (the wall's
+compression waves cross before the boattail's end, ``NetError``) or the wall turns to
+within 5 % of the vacuum limit (``boattail_limits.turn_limit``), the build-up keeps TR
+1328's march there (``characteristics_boattail_suction``). With r0 -> infinity the
+relations lose their right-hand sides and the wall pressure is the simple wave's,
+``drag.expansion_pressure``, exactly.
 
 This is an independent inviscid reference for ``drag.boattail_recompression`` (TR 1328's
 second-order shock-expansion march, whose relaxation toward the free stream's pressure is
@@ -30,11 +32,17 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from sixdof.design import boattail_viscous, drag
 from sixdof.design.drag import GAMMA, prandtl_meyer
 from sixdof.design.geometry import Transition, VehicleGeometry
 
 _K = 0.5 * (GAMMA - 1.0)
+
+
+class NetError(ValueError):
+    """The characteristic net folded (a shock would form) or did not reach the end."""
 
 
 def mach_from_nu(nu: float, guess: float = 2.0) -> float:
@@ -55,6 +63,8 @@ class _Point:
     __slots__ = ("x", "r", "theta", "nu", "mach", "mu")
 
     def __init__(self, x: float, r: float, theta: float, nu: float, guess: float) -> None:
+        if not nu > 1e-9 or not r > 0.0:  # recompressed to sonic, or at the axis (or nan)
+            raise NetError("the flow recompresses to sonic speed: a shock forms")
         self.x, self.r, self.theta, self.nu = x, r, theta, nu
         self.mach = mach_from_nu(nu, guess)
         self.mu = math.asin(1.0 / self.mach)
@@ -72,6 +82,8 @@ def _interior(a: _Point, b: _Point) -> _Point:
     p = None
     for _ in range(3):
         ca, cb = math.tan(ta), math.tan(tb)
+        if not cb - ca > 1e-12:  # the two characteristics no longer meet downstream
+            raise NetError("the characteristics of the net are parallel")
         x = (b.r - a.r + ca * a.x - cb * b.x) / (ca - cb)
         r = a.r + ca * (x - a.x)
         la = math.hypot(x - a.x, r - a.r)
@@ -139,14 +151,14 @@ def boattail_cp_characteristics(
     while stations[-1][0] > r1:
         j += 1
         if j > 20 * n_lines:
-            raise RuntimeError("boattail_cp_characteristics: march did not reach the end")
+            raise NetError("the net did not reach the boattail's end")
         s = j * ds
         line = [_Point(s * math.cos(mu_inf), r0 + s * math.sin(mu_inf), 0.0, nu_inf, mach)]
         for k in range(1, len(prev)):
             line.append(_interior(line[-1], prev[k]))
         w = _wall(line[-1], r0, delta)
         if w.x <= line[-1].x or (len(stations) > 1 and w.r >= stations[-1][0]):
-            raise RuntimeError("boattail_cp_characteristics: characteristics crossed")
+            raise NetError("the wall's compression waves crossed: a shock forms")
         line.append(w)
         stations.append((w.r, cp(w)))
         prev = line
@@ -161,6 +173,16 @@ def boattail_cp_characteristics(
     return num / (r0 * r0 - r1 * r1)
 
 
+def _straight(part: Transition) -> bool:
+    """Whether a transition's wall is a cone: conical, or a curved shape whose 201-node
+    contour lies on its chord within 1e-9 of the radius (a parabola with K = 0)."""
+    if part.shape == "conical":
+        return True
+    x, r = part.profile(201)
+    chord = r[0] + (r[-1] - r[0]) * (x - x[0]) / (x[-1] - x[0])
+    return bool(np.max(np.abs(r - chord)) <= 1e-9 * max(abs(r[0]), abs(r[-1])))
+
+
 def characteristics_boattail_suction(
     g: VehicleGeometry, j: int, mach: float, ring: float, a_ref: float, layer: bool
 ) -> float:
@@ -170,15 +192,23 @@ def characteristics_boattail_suction(
     ``boattail_viscous.displacement_radius`` at the two ends, the held layer of
     ``boattail_viscous.displaced_boattail_suction``) or on the wall. A curved boattail
     keeps the second-order march (``displaced_boattail_suction`` or
-    ``drag.boattail_suction``): the net here has a straight wall."""
+    ``drag.boattail_suction``): the net here has a straight wall (``_straight``); so
+    does a cone whose wall turns to within 5 % of the vacuum limit or whose net folds
+    (``NetError``)."""
+    from sixdof.design.boattail_limits import turn_limit
+
     part = g.body[j]
     assert isinstance(part, Transition)
     r0, r1 = 0.5 * part.fore_diameter_m, 0.5 * part.aft_diameter_m
-    if part.shape != "conical" or r0 <= r1:
+    if _straight(part) and r0 > r1:
         if layer:
-            return boattail_viscous.displaced_boattail_suction(g, j, mach, ring, a_ref)
-        return drag.boattail_suction(part, mach, ring)
+            a_theta = boattail_viscous.momentum_area_at(g, j, mach, a_ref)
+            r0, r1 = (boattail_viscous.displacement_radius(r, a_theta, mach) for r in (r0, r1))
+        if math.atan2(r0 - r1, part.length_m) < 0.95 * turn_limit(mach):
+            try:
+                return boattail_cp_characteristics(mach, r0, r1, part.length_m) * ring
+            except NetError:
+                pass
     if layer:
-        a_theta = boattail_viscous.momentum_area_at(g, j, mach, a_ref)
-        r0, r1 = (boattail_viscous.displacement_radius(r, a_theta, mach) for r in (r0, r1))
-    return boattail_cp_characteristics(mach, r0, r1, part.length_m) * ring
+        return boattail_viscous.displaced_boattail_suction(g, j, mach, ring, a_ref)
+    return drag.boattail_suction(part, mach, ring)

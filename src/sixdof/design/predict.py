@@ -57,7 +57,7 @@ ALPHA_MAX_DEG = 20.0
 #: when the methods change: tests/validation/test_aero_uncertainty.py fails until then.
 SIGMA_REL = {
     "cz_alpha": (0.13, 0.12, 0.06),
-    "cx0": (0.19, 0.19, 0.07),
+    "cx0": (0.19, 0.18, 0.06),
     "cx0_coast": (0.19, 0.2, 0.15),
     "cmq": (0.08, 0.6, 0.08),
     "clp": (0.21, 0.3, 0.21),

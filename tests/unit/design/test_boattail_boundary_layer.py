@@ -123,7 +123,8 @@ def test_no_layer_is_the_bare_wall_march(mach: float, monkeypatch: pytest.Monkey
     """With the momentum area at zero the displaced suction is ``boattail_suction`` (the
     TR 1328 march on the wall) exactly; the legacy switch, Methods(boattail_boundary_layer
     = False), gives the bare wall's transition drag (to rounding: its ring is summed in
-    another order)."""
+    another order). On the march (``boattail = "second_order"``; the default's method of
+    characteristics has its own no-layer check, test_boattail_characteristics.py)."""
     g = _rocket(20.0)
     part, ring = g.body[1], 1.0 - (g.body[1].aft_diameter_m / D) ** 2
     monkeypatch.setattr(bv, "momentum_area_at", lambda *a: 0.0)
@@ -131,9 +132,11 @@ def test_no_layer_is_the_bare_wall_march(mach: float, monkeypatch: pytest.Monkey
         part, mach, ring
     )
     monkeypatch.undo()
-    bare = transition_drag(g, mach, A_REF, Methods(boattail_boundary_layer=False))
+    march = Methods(boattail="second_order")
+    bare_march = Methods(boattail="second_order", boattail_boundary_layer=False)
+    bare = transition_drag(g, mach, A_REF, bare_march)
     assert bare == pytest.approx(-boattail_suction(part, mach, ring), rel=1e-14)
-    assert transition_drag(g, mach, A_REF, Methods()) < bare
+    assert transition_drag(g, mach, A_REF, march) < bare
 
 
 def test_suction_falls_as_the_layer_thickens() -> None:
