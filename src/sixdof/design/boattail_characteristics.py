@@ -31,6 +31,7 @@ an assumption for a converging element): checked against Van Dyke's second-order
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -117,6 +118,7 @@ def _wall(a: _Point, r0: float, delta: float) -> _Point:
     return p
 
 
+@lru_cache(maxsize=4096)  # pure in its floats: a campaign that leaves the body alone pays once
 def boattail_cp_characteristics(
     mach: float, r0: float, r1: float, length: float, n_fan: int = 8, n_lines: int = 40
 ) -> float:
