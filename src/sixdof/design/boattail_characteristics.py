@@ -35,23 +35,41 @@ from functools import lru_cache
 
 import numpy as np
 
+from sixdof.core.jit import jit
 from sixdof.design import boattail_viscous, drag
-from sixdof.design.drag import GAMMA, prandtl_meyer
+from sixdof.design.drag import GAMMA
 from sixdof.design.geometry import Transition, VehicleGeometry
 
 _K = 0.5 * (GAMMA - 1.0)
+_G = (GAMMA + 1.0) / (GAMMA - 1.0)  # drag.prandtl_meyer's constant
+
+# Status codes of the compiled net (0: it holds), and the NetError each one raises.
+_HOLDS, _SONIC, _PARALLEL, _CROSSED, _SHORT = 0, 1, 2, 3, 4
+_MESSAGES = {
+    _SONIC: "the flow recompresses to sonic speed: a shock forms",
+    _PARALLEL: "the characteristics of the net are parallel",
+    _CROSSED: "the wall's compression waves crossed: a shock forms",
+    _SHORT: "the net did not reach the boattail's end",
+}
 
 
 class NetError(ValueError):
     """The characteristic net folded (a shock would form) or did not reach the end."""
 
 
-def mach_from_nu(nu: float, guess: float = 2.0) -> float:
-    """Inverse of ``drag.prandtl_meyer`` by Newton's method (dnu/dM = sqrt(M^2 - 1)/(M (1 +
-    k M^2))), to 1e-13 rad; ``nu`` below the vacuum limit."""
+@jit
+def _prandtl_meyer(mach: float) -> float:
+    """``drag.prandtl_meyer`` compiled (the same closed form and operation order, pinned
+    bit for bit to it in the tests): nu(M), rad."""
+    b = math.sqrt(mach * mach - 1.0)
+    return math.sqrt(_G) * math.atan(b / math.sqrt(_G)) - math.atan(b)
+
+
+@jit
+def _mach_from_nu(nu: float, guess: float) -> float:
     m = max(guess, 1.0 + 1e-9)
     for _ in range(50):
-        f = prandtl_meyer(m) - nu
+        f = _prandtl_meyer(m) - nu
         dm = f * m * (1.0 + _K * m * m) / math.sqrt(m * m - 1.0)
         m_new = m - dm
         m = 0.5 * (m + 1.0) if m_new <= 1.0 else m_new
@@ -60,62 +78,139 @@ def mach_from_nu(nu: float, guess: float = 2.0) -> float:
     return m
 
 
-class _Point:
-    __slots__ = ("x", "r", "theta", "nu", "mach", "mu")
-
-    def __init__(self, x: float, r: float, theta: float, nu: float, guess: float) -> None:
-        if not nu > 1e-9 or not r > 0.0:  # recompressed to sonic, or at the axis (or nan)
-            raise NetError("the flow recompresses to sonic speed: a shock forms")
-        self.x, self.r, self.theta, self.nu = x, r, theta, nu
-        self.mach = mach_from_nu(nu, guess)
-        self.mu = math.asin(1.0 / self.mach)
+def mach_from_nu(nu: float, guess: float = 2.0) -> float:
+    """Inverse of ``drag.prandtl_meyer`` by Newton's method (dnu/dM = sqrt(M^2 - 1)/(M (1 +
+    k M^2))), to 1e-13 rad; ``nu`` below the vacuum limit."""
+    return float(_mach_from_nu(float(nu), float(guess)))
 
 
-def _source(p: _Point) -> float:
-    """sin(theta) sin(mu) / r at a point (the axisymmetric term per unit arc length)."""
-    return math.sin(p.theta) * math.sin(p.mu) / p.r
+@jit
+def _point(
+    net: np.ndarray, i: int, x: float, r: float, theta: float, nu: float, guess: float
+) -> int:
+    """Fill row ``i`` of ``net`` (columns x, r, theta, nu, M, mu, sin(theta) sin(mu) / r:
+    m, m, rad, rad, -, rad, 1/m) with a point of the flow; status ``_SONIC`` where the flow
+    has recompressed to sonic speed or the point is at the axis (or nan)."""
+    if not nu > 1e-9 or not r > 0.0:
+        return _SONIC
+    mach = _mach_from_nu(nu, guess)
+    mu = math.asin(1.0 / mach)
+    net[i, 0], net[i, 1], net[i, 2], net[i, 3], net[i, 4], net[i, 5] = x, r, theta, nu, mach, mu
+    net[i, 6] = math.sin(theta) * math.sin(mu) / r  # the axisymmetric term per unit arc
+    return _HOLDS
 
 
-def _interior(a: _Point, b: _Point) -> _Point:
-    """The point where the C- line from ``a`` meets the C+ line from ``b``."""
-    ta, tb = a.theta - a.mu, b.theta + b.mu  # directions at the two ends, then means
-    sa, sb = _source(a), _source(b)
-    p = None
-    for _ in range(3):
+@jit
+def _interior(a: np.ndarray, b: np.ndarray, net: np.ndarray, i: int) -> int:
+    """Row ``i`` of ``net``: the point where the C- line from point ``a`` meets the C+ line
+    from point ``b`` (rows in ``_point``'s columns); status ``_PARALLEL`` where the two no
+    longer meet downstream."""
+    ta, tb = a[2] - a[5], b[2] + b[5]  # directions at the two ends, then means
+    sa, sb = a[6], b[6]
+    qa, qb = sa, sb
+    for it in range(3):
         ca, cb = math.tan(ta), math.tan(tb)
-        if not cb - ca > 1e-12:  # the two characteristics no longer meet downstream
-            raise NetError("the characteristics of the net are parallel")
-        x = (b.r - a.r + ca * a.x - cb * b.x) / (ca - cb)
-        r = a.r + ca * (x - a.x)
-        la = math.hypot(x - a.x, r - a.r)
-        lb = math.hypot(x - b.x, r - b.r)
-        qa, qb = (
-            (sa if p is None else 0.5 * (sa + _source(p))),
-            (sb if p is None else 0.5 * (sb + _source(p))),
+        if not cb - ca > 1e-12:
+            return _PARALLEL
+        x = (b[1] - a[1] + ca * a[0] - cb * b[0]) / (ca - cb)
+        r = a[1] + ca * (x - a[0])
+        la = math.hypot(x - a[0], r - a[1])
+        lb = math.hypot(x - b[0], r - b[1])
+        if it > 0:
+            qa, qb = 0.5 * (sa + net[i, 6]), 0.5 * (sb + net[i, 6])
+        plus = a[2] + a[3] + qa * la  # theta + nu along C-
+        minus = b[2] - b[3] - qb * lb  # theta - nu along C+
+        status = _point(
+            net, i, x, r, 0.5 * (plus + minus), 0.5 * (plus - minus), 0.5 * (a[4] + b[4])
         )
-        plus = a.theta + a.nu + qa * la  # theta + nu along C-
-        minus = b.theta - b.nu - qb * lb  # theta - nu along C+
-        p = _Point(x, r, 0.5 * (plus + minus), 0.5 * (plus - minus), 0.5 * (a.mach + b.mach))
-        ta, tb = 0.5 * (a.theta - a.mu + p.theta - p.mu), 0.5 * (b.theta + b.mu + p.theta + p.mu)
-    assert p is not None
-    return p
+        if status != _HOLDS:
+            return status
+        p = net[i]
+        ta, tb = 0.5 * (a[2] - a[5] + p[2] - p[5]), 0.5 * (b[2] + b[5] + p[2] + p[5])
+    return _HOLDS
 
 
-def _wall(a: _Point, r0: float, delta: float) -> _Point:
-    """The point where the C- line from ``a`` meets the wall r = r0 - x tan(delta)."""
-    ta, sa, tw = a.theta - a.mu, _source(a), math.tan(delta)
-    p = None
-    for _ in range(3):
+@jit
+def _wall(a: np.ndarray, r0: float, delta: float, net: np.ndarray, i: int) -> int:
+    """Row ``i`` of ``net``: the point where the C- line from point ``a`` meets the wall
+    r = r0 - x tan(delta)."""
+    ta, sa, tw = a[2] - a[5], a[6], math.tan(delta)
+    q = sa
+    for it in range(3):
         ca = math.tan(ta)
-        x = (r0 - a.r + ca * a.x) / (ca + tw)
+        x = (r0 - a[1] + ca * a[0]) / (ca + tw)
         r = r0 - tw * x
-        la = math.hypot(x - a.x, r - a.r)
-        q = sa if p is None else 0.5 * (sa + _source(p))
-        plus = a.theta + a.nu + q * la
-        p = _Point(x, r, -delta, plus + delta, a.mach)
-        ta = 0.5 * (a.theta - a.mu + p.theta - p.mu)
-    assert p is not None
-    return p
+        la = math.hypot(x - a[0], r - a[1])
+        if it > 0:
+            q = 0.5 * (sa + net[i, 6])
+        plus = a[2] + a[3] + q * la
+        status = _point(net, i, x, r, -delta, plus + delta, a[4])
+        if status != _HOLDS:
+            return status
+        ta = 0.5 * (a[2] - a[5] + net[i, 2] - net[i, 5])
+    return _HOLDS
+
+
+@jit
+def _cp(net: np.ndarray, i: int, mach: float, p0: float) -> float:
+    """C_p = 2 (p/p_inf - 1)/(gamma M^2) at row ``i``, isentropic from the total pressure
+    p0/p_inf = (1 + k M^2)^(gamma/(gamma - 1))."""
+    m = net[i, 4]
+    ratio = p0 / (1.0 + _K * m * m) ** (GAMMA / (GAMMA - 1.0))
+    return 2.0 * (ratio - 1.0) / (GAMMA * mach * mach)
+
+
+@jit
+def _march(
+    mach: float, r0: float, r1: float, length: float, n_fan: int, n_lines: int
+) -> tuple[int, float]:
+    """(status, mean C_p) of ``boattail_cp_characteristics``: the fan, the C- lines one by
+    one (each overwriting the previous line's buffer but the one it reads), the wall
+    stations and their trapezium in r^2."""
+    delta = math.atan((r0 - r1) / length)
+    nu_inf = _prandtl_meyer(mach)
+    mu_inf = math.asin(1.0 / mach)
+    p0 = (1.0 + _K * mach * mach) ** (GAMMA / (GAMMA - 1.0))
+    rows = n_fan + 2 + 20 * n_lines  # the longest line: fan, one point per line, the wall
+    prev, line = np.empty((rows, 7)), np.empty((rows, 7))
+    for k in range(n_fan + 1):
+        status = _point(prev, k, 0.0, r0, -delta * k / n_fan, nu_inf + delta * k / n_fan, mach)
+        if status != _HOLDS:
+            return status, math.nan
+    st_r, st_c = np.empty(20 * n_lines + 1), np.empty(20 * n_lines + 1)
+    st_r[0], st_c[0] = r0, _cp(prev, n_fan, mach, p0)
+    # C- lines start on the fan's leading Mach line, spaced so that the n_lines-th one
+    # reaches the wall near the boattail's end (planar estimate of where it lands)
+    land = math.cos(mu_inf) * (1.0 + math.tan(mu_inf) / math.tan(mu_inf + delta))
+    ds = length / (n_lines * land)
+    n = n_fan + 1  # points on the previous line
+    j = 0
+    while st_r[j] > r1:
+        j += 1
+        if j > 20 * n_lines:
+            return _SHORT, math.nan
+        s = j * ds
+        status = _point(line, 0, s * math.cos(mu_inf), r0 + s * math.sin(mu_inf), 0.0, nu_inf, mach)
+        for k in range(1, n):
+            if status != _HOLDS:
+                return status, math.nan
+            status = _interior(line[k - 1], prev[k], line, k)
+        if status == _HOLDS:
+            status = _wall(line[n - 1], r0, delta, line, n)
+        if status != _HOLDS:
+            return status, math.nan
+        if line[n, 0] <= line[n - 1, 0] or (j > 1 and line[n, 1] >= st_r[j - 1]):
+            return _CROSSED, math.nan
+        st_r[j], st_c[j] = line[n, 1], _cp(line, n, mach, p0)
+        prev, line = line, prev
+        n += 1
+    # trapezium in r^2 to the end station r1 (the last interval cut at r1 linearly)
+    ra, ca, rb, cb = st_r[j - 1], st_c[j - 1], st_r[j], st_c[j]
+    st_r[j], st_c[j] = r1, ca + (cb - ca) * (ra - r1) / (ra - rb)
+    num = 0.0
+    for i in range(j):
+        num += 0.5 * (st_c[i] + st_c[i + 1]) * (st_r[i] * st_r[i] - st_r[i + 1] * st_r[i + 1])
+    return _HOLDS, num / (r0 * r0 - r1 * r1)
 
 
 @lru_cache(maxsize=4096)  # pure in its floats: a campaign that leaves the body alone pays once
@@ -128,51 +223,18 @@ def boattail_cp_characteristics(
     C_p = 2 (p/p_inf - 1)/(gamma M^2), integrated over the ring by the trapezium rule in
     r^2 (the corner's value is the fan's last wave, the simple-wave pressure). ``n_lines``
     C- lines are spaced so that about that many wall points fall on the boattail; the
-    default net (8 waves, 40 lines, about 4 ms) is within 6e-4 of a 64 x 320 net on the
-    Arcas Robin's boattail at M 1.2-4.63 and on 7-30 deg boattails of 0.8-2.9 calibres."""
-    delta = math.atan((r0 - r1) / length)
-    nu_inf = prandtl_meyer(mach)
-    mu_inf = math.asin(1.0 / mach)
-    p0 = (1.0 + _K * mach * mach) ** (GAMMA / (GAMMA - 1.0))
-
-    def cp(p: _Point) -> float:
-        ratio = p0 / (1.0 + _K * p.mach * p.mach) ** (GAMMA / (GAMMA - 1.0))
-        return 2.0 * (ratio - 1.0) / (GAMMA * mach * mach)
-
-    fan = [
-        _Point(0.0, r0, -delta * k / n_fan, nu_inf + delta * k / n_fan, mach)
-        for k in range(n_fan + 1)
-    ]
-    # C- lines start on the fan's leading Mach line, spaced so that the n_lines-th one
-    # reaches the wall near the boattail's end (planar estimate of where it lands)
-    land = math.cos(mu_inf) * (1.0 + math.tan(mu_inf) / math.tan(mu_inf + delta))
-    ds = length / (n_lines * land)
-    prev = fan[:]  # the C+ lines' latest points (index k)
-    stations = [(r0, cp(fan[-1]))]
-    j = 0
-    while stations[-1][0] > r1:
-        j += 1
-        if j > 20 * n_lines:
-            raise NetError("the net did not reach the boattail's end")
-        s = j * ds
-        line = [_Point(s * math.cos(mu_inf), r0 + s * math.sin(mu_inf), 0.0, nu_inf, mach)]
-        for k in range(1, len(prev)):
-            line.append(_interior(line[-1], prev[k]))
-        w = _wall(line[-1], r0, delta)
-        if w.x <= line[-1].x or (len(stations) > 1 and w.r >= stations[-1][0]):
-            raise NetError("the wall's compression waves crossed: a shock forms")
-        line.append(w)
-        stations.append((w.r, cp(w)))
-        prev = line
-    # trapezium in r^2 to the end station r1 (the last interval cut at r1 linearly)
-    (ra, ca), (rb, cb) = stations[-2], stations[-1]
-    c1 = ca + (cb - ca) * (ra - r1) / (ra - rb)
-    stations[-1] = (r1, c1)
-    num = sum(
-        0.5 * (c_a + c_b) * (r_a * r_a - r_b * r_b)
-        for (r_a, c_a), (r_b, c_b) in zip(stations[:-1], stations[1:], strict=True)
-    )
-    return num / (r0 * r0 - r1 * r1)
+    default net (8 waves, 40 lines) is within 6e-4 of a 64 x 320 net on the Arcas
+    Robin's boattail at M 1.2-4.63 and on 7-30 deg boattails of 0.8-2.9 calibres.
+    Compiled (``_march``); ``NetError`` where the net folds or does not reach the end."""
+    if not (mach > 1.0 and r0 > r1 and length > 0.0 and n_fan >= 1 and n_lines >= 1):
+        raise ValueError(
+            f"boattail_cp_characteristics: mach = {mach}, r0 = {r0}, r1 = {r1}, "
+            f"length = {length}: expected M > 1, r0 > r1, length > 0, n_fan, n_lines >= 1"
+        )
+    status, cp = _march(float(mach), float(r0), float(r1), float(length), int(n_fan), int(n_lines))
+    if status != _HOLDS:
+        raise NetError(_MESSAGES[status])
+    return float(cp)
 
 
 def _straight(part: Transition) -> bool:
