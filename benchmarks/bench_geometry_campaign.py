@@ -15,8 +15,12 @@ with the workers' CPU time per run and the runs per second it gives on two free 
 (the wall figure depends on what else the machine runs: the load average is printed).
 Target (issue 10): >= 200 runs/s on 2 cores.
 ``--fins-only`` leaves the nose length out: the body is then the base's in every run and
-its supersonic solution is remembered (``design.memo.per_body``).
-Run: ``.venv/bin/python benchmarks/bench_geometry_campaign.py [--runs 400] [--fins-only]``.
+its supersonic solution is remembered (``design.memo.per_body``). ``--boattail`` puts a
+conical boattail (0.1 to 0.085 m over 0.06 m, 7 deg) behind the tube: its supersonic
+pressure is the method of characteristics (``design.boattail_characteristics``), which a
+drawn nose length (a new boundary layer, new effective radii) makes every run pay.
+Run: ``.venv/bin/python benchmarks/bench_geometry_campaign.py [--runs 400] [--fins-only]
+[--boattail]``.
 """
 
 from __future__ import annotations
@@ -57,8 +61,21 @@ sigma = 0.02
 """
 
 
-def _write(folder: Path, runs: int, nose: bool = True) -> Path:
+BOATTAIL = """
+[[vehicle.geometry.body]]
+kind = "transition"
+length_m = 0.06
+fore_diameter_m = 0.1
+aft_diameter_m = 0.085
+"""
+
+
+def _write(folder: Path, runs: int, nose: bool = True, boattail: bool = False) -> Path:
     scenario = SOURCE.read_text().split('SCENARIO = """')[1].split('"""')[0]
+    if boattail:  # after the tube, before the fins' table
+        scenario = scenario.replace(
+            "[[vehicle.geometry.fins]]", BOATTAIL + "[[vehicle.geometry.fins]]"
+        )
     (folder / "rocket.toml").write_text(scenario)
     path = folder / "campaign.toml"
     path.write_text(CAMPAIGN.format(runs=runs, nose=NOSE if nose else ""))
@@ -123,10 +140,12 @@ def fast_breakdown(path: Path, runs: int = 100) -> float:
     on one process; returns the per-run total."""
     from sixdof.core.flight_loop import fly_one
     from sixdof.design import memo
+    from sixdof.design.boattail_characteristics import boattail_cp_characteristics
     from sixdof.dispersion import geometry_runs
     from sixdof.dispersion.sampling import load_campaign
 
     memo.clear()  # nothing remembered from the full-path breakdown's runs
+    boattail_cp_characteristics.cache_clear()  # its own lru_cache, keyed by value
     prepared = load_campaign(path)
     spent = {"predict": 0.0}
     original = geometry_runs.predict_tables
@@ -163,14 +182,16 @@ def fast_breakdown(path: Path, runs: int = 100) -> float:
     return total
 
 
-def campaign(path: Path, runs: int, nose: bool = True) -> None:
+def campaign(path: Path, runs: int, nose: bool = True, boattail: bool = False) -> None:
     from sixdof.design import memo
     from sixdof.dispersion.runner import run_campaign
     from sixdof.dispersion.sampling import load_campaign
 
     with tempfile.TemporaryDirectory() as out:
-        run_campaign(load_campaign(_write(path.parent, 20, nose)), out, workers=2)  # warm-up
-    prepared = load_campaign(_write(path.parent, runs, nose))
+        run_campaign(
+            load_campaign(_write(path.parent, 20, nose, boattail)), out, workers=2
+        )  # warm-up
+    prepared = load_campaign(_write(path.parent, runs, nose, boattail))
     memo.clear()  # the workers start from what a campaign's first run remembers
     with tempfile.TemporaryDirectory() as out:
         cpu0 = _children_cpu()
@@ -198,15 +219,20 @@ def main() -> None:
     parser.add_argument(
         "--fins-only", action="store_true", help="draw fin cant and span, not the nose length"
     )
+    parser.add_argument(
+        "--boattail", action="store_true", help="a conical boattail behind the tube"
+    )
     args = parser.parse_args()
     warnings.simplefilter("ignore", UserWarning)
     nose = not args.fins_only
     print("draws: fin cant, fin span" + (", nose length" if nose else " (the body is the base's)"))
+    if args.boattail:
+        print("body: the tube and a 7 deg conical boattail")
     with tempfile.TemporaryDirectory() as folder:
-        path = _write(Path(folder), args.runs, nose)
+        path = _write(Path(folder), args.runs, nose, args.boattail)
         breakdown(path)
         fast_breakdown(path)
-        campaign(path, args.runs, nose)
+        campaign(path, args.runs, nose, args.boattail)
 
 
 if __name__ == "__main__":

@@ -26,6 +26,13 @@ This is an independent inviscid reference for ``drag.boattail_recompression`` (T
 second-order shock-expansion march, whose relaxation toward the free stream's pressure is
 an assumption for a converging element): checked against Van Dyke's second-order theory
 (NACA TN 2972) in tests/unit/design/test_boattail_characteristics.py.
+
+The net is compiled (numba, ``core.jit.jit``): points are rows of preallocated arrays, a
+folded net returns a status code that ``boattail_cp_characteristics`` raises as
+``NetError``; about 0.3 ms per net (3.2 ms in the pure Python it replaced, whose values
+tests/unit/design/test_boattail_net_compiled.py pins to 1e-12). The kernel calls nothing
+outside this file, so numba's own per-file cache stamp keeps it honest (the file is not in
+``core.jit.COMPILED_FILES``: an edit here does not recompile the flight loop).
 """
 
 from __future__ import annotations
