@@ -73,37 +73,53 @@ def _prandtl_meyer(mach: float) -> float:
 
 
 @jit
-def _mach_from_nu(nu: float, guess: float) -> float:
-    m = max(guess, 1.0 + 1e-9)
+def _mach_near(nu: float, mach: float, nu_m: float, slope: float) -> float:
+    """Mach number of Prandtl-Meyer angle ``nu`` (rad) by Newton's method from a flow state
+    near it (``mach``, its nu_m = nu(mach) and slope dM/dnu = M (1 + k M^2)/sqrt(M^2 - 1)):
+    the first step is the first-order correction from that state, at no cost. Stops after
+    a step below 1e-9 in M: Newton's error is then about (nu''/(2 nu')) 1e-18, below 1e-15
+    for M >= 1.001 (the net's points have nu > 1e-9)."""
+    m, dm = mach, (nu_m - nu) * slope
     for _ in range(50):
-        f = _prandtl_meyer(m) - nu
-        dm = f * m * (1.0 + _K * m * m) / math.sqrt(m * m - 1.0)
         m_new = m - dm
         m = 0.5 * (m + 1.0) if m_new <= 1.0 else m_new
-        if abs(f) < 1e-13:
+        if abs(dm) < 1e-9:
             break
+        b = math.sqrt(m * m - 1.0)  # _prandtl_meyer's expression, sharing b with the slope
+        f = math.sqrt(_G) * math.atan(b / math.sqrt(_G)) - math.atan(b) - nu
+        dm = f * m * (1.0 + _K * m * m) / b
     return m
 
 
+@jit
+def _slope(mach: float) -> float:
+    """dM/dnu = M (1 + k M^2)/sqrt(M^2 - 1) of the Prandtl-Meyer function."""
+    return mach * (1.0 + _K * mach * mach) / math.sqrt(mach * mach - 1.0)
+
+
 def mach_from_nu(nu: float, guess: float = 2.0) -> float:
-    """Inverse of ``drag.prandtl_meyer`` by Newton's method (dnu/dM = sqrt(M^2 - 1)/(M (1 +
-    k M^2))), to 1e-13 rad; ``nu`` below the vacuum limit."""
-    return float(_mach_from_nu(float(nu), float(guess)))
+    """Inverse of ``drag.prandtl_meyer`` by Newton's method (``_mach_near``) from ``guess``
+    (> 1); ``nu`` below the vacuum limit."""
+    g = max(float(guess), 1.0 + 1e-9)
+    return float(_mach_near(float(nu), g, _prandtl_meyer(g), _slope(g)))
 
 
 @jit
 def _point(
-    net: np.ndarray, i: int, x: float, r: float, theta: float, nu: float, guess: float
+    net: np.ndarray, i: int, x: float, r: float, theta: float, nu: float, near: np.ndarray
 ) -> int:
-    """Fill row ``i`` of ``net`` (columns x, r, theta, nu, M, mu, sin(theta) sin(mu) / r:
-    m, m, rad, rad, -, rad, 1/m) with a point of the flow; status ``_SONIC`` where the flow
-    has recompressed to sonic speed or the point is at the axis (or nan)."""
+    """Fill row ``i`` of ``net`` (columns x, r, theta, nu, M, mu, sin(theta) sin(mu) / r,
+    dM/dnu: m, m, rad, rad, -, rad, 1/m, 1/rad) with a point of the flow, its Mach number
+    by Newton from the point ``near`` (a row in these columns; may be row ``i`` itself);
+    status ``_SONIC`` where the flow has recompressed to sonic speed or the point is at
+    the axis (or nan)."""
     if not nu > 1e-9 or not r > 0.0:
         return _SONIC
-    mach = _mach_from_nu(nu, guess)
-    mu = math.asin(1.0 / mach)
-    net[i, 0], net[i, 1], net[i, 2], net[i, 3], net[i, 4], net[i, 5] = x, r, theta, nu, mach, mu
-    net[i, 6] = math.sin(theta) * math.sin(mu) / r  # the axisymmetric term per unit arc
+    mach = _mach_near(nu, near[4], near[3], near[7])
+    net[i, 0], net[i, 1], net[i, 2], net[i, 3], net[i, 4] = x, r, theta, nu, mach
+    net[i, 5] = math.asin(1.0 / mach)
+    net[i, 6] = math.sin(theta) / (mach * r)  # the axisymmetric term per unit arc, sin(mu) = 1/M
+    net[i, 7] = _slope(mach)
     return _HOLDS
 
 
@@ -127,9 +143,9 @@ def _interior(a: np.ndarray, b: np.ndarray, net: np.ndarray, i: int) -> int:
             qa, qb = 0.5 * (sa + net[i, 6]), 0.5 * (sb + net[i, 6])
         plus = a[2] + a[3] + qa * la  # theta + nu along C-
         minus = b[2] - b[3] - qb * lb  # theta - nu along C+
-        status = _point(
-            net, i, x, r, 0.5 * (plus + minus), 0.5 * (plus - minus), 0.5 * (a[4] + b[4])
-        )
+        nu = 0.5 * (plus - minus)
+        near = net[i] if it > 0 else (a if abs(nu - a[3]) <= abs(nu - b[3]) else b)
+        status = _point(net, i, x, r, 0.5 * (plus + minus), nu, near)
         if status != _HOLDS:
             return status
         p = net[i]
@@ -151,7 +167,7 @@ def _wall(a: np.ndarray, r0: float, delta: float, net: np.ndarray, i: int) -> in
         if it > 0:
             q = 0.5 * (sa + net[i, 6])
         plus = a[2] + a[3] + q * la
-        status = _point(net, i, x, r, -delta, plus + delta, a[4])
+        status = _point(net, i, x, r, -delta, plus + delta, net[i] if it > 0 else a)
         if status != _HOLDS:
             return status
         ta = 0.5 * (a[2] - a[5] + net[i, 2] - net[i, 5])
@@ -179,9 +195,12 @@ def _march(
     mu_inf = math.asin(1.0 / mach)
     p0 = (1.0 + _K * mach * mach) ** (GAMMA / (GAMMA - 1.0))
     rows = n_fan + 2 + 20 * n_lines  # the longest line: fan, one point per line, the wall
-    prev, line = np.empty((rows, 7)), np.empty((rows, 7))
+    prev, line = np.empty((rows, 8)), np.empty((rows, 8))
+    free = np.zeros(8)  # the free stream: where the fan's Newton starts
+    free[3], free[4], free[7] = nu_inf, mach, _slope(mach)
     for k in range(n_fan + 1):
-        status = _point(prev, k, 0.0, r0, -delta * k / n_fan, nu_inf + delta * k / n_fan, mach)
+        near = prev[k - 1] if k > 0 else free
+        status = _point(prev, k, 0.0, r0, -delta * k / n_fan, nu_inf + delta * k / n_fan, near)
         if status != _HOLDS:
             return status, math.nan
     st_r, st_c = np.empty(20 * n_lines + 1), np.empty(20 * n_lines + 1)
@@ -197,7 +216,7 @@ def _march(
         if j > 20 * n_lines:
             return _SHORT, math.nan
         s = j * ds
-        status = _point(line, 0, s * math.cos(mu_inf), r0 + s * math.sin(mu_inf), 0.0, nu_inf, mach)
+        status = _point(line, 0, s * math.cos(mu_inf), r0 + s * math.sin(mu_inf), 0.0, nu_inf, free)
         for k in range(1, n):
             if status != _HOLDS:
                 return status, math.nan
