@@ -137,8 +137,8 @@ def _interior(a: np.ndarray, b: np.ndarray, net: np.ndarray, i: int) -> int:
             return _PARALLEL
         x = (b[1] - a[1] + ca * a[0] - cb * b[0]) / (ca - cb)
         r = a[1] + ca * (x - a[0])
-        la = math.hypot(x - a[0], r - a[1])
-        lb = math.hypot(x - b[0], r - b[1])
+        la = math.sqrt((x - a[0]) ** 2 + (r - a[1]) ** 2)  # hypot: slower, the same to an ulp
+        lb = math.sqrt((x - b[0]) ** 2 + (r - b[1]) ** 2)
         if it > 0:
             qa, qb = 0.5 * (sa + net[i, 6]), 0.5 * (sb + net[i, 6])
         plus = a[2] + a[3] + qa * la  # theta + nu along C-
@@ -163,7 +163,7 @@ def _wall(a: np.ndarray, r0: float, delta: float, net: np.ndarray, i: int) -> in
         ca = math.tan(ta)
         x = (r0 - a[1] + ca * a[0]) / (ca + tw)
         r = r0 - tw * x
-        la = math.hypot(x - a[0], r - a[1])
+        la = math.sqrt((x - a[0]) ** 2 + (r - a[1]) ** 2)  # hypot: slower, the same to an ulp
         if it > 0:
             q = 0.5 * (sa + net[i, 6])
         plus = a[2] + a[3] + q * la
