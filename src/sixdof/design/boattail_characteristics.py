@@ -75,19 +75,30 @@ def _prandtl_meyer(mach: float) -> float:
 @jit
 def _mach_near(nu: float, mach: float, nu_m: float, slope: float) -> float:
     """Mach number of Prandtl-Meyer angle ``nu`` (rad) by Newton's method from a flow state
-    near it (``mach``, its nu_m = nu(mach) and slope dM/dnu = M (1 + k M^2)/sqrt(M^2 - 1)):
-    the first step is the first-order correction from that state, at no cost. Stops after
-    a step below 1e-9 in M: Newton's error is then about (nu''/(2 nu')) 1e-18, below 1e-15
-    for M >= 1.001 (the net's points have nu > 1e-9)."""
-    m, dm = mach, (nu_m - nu) * slope
+    near it (``mach``, its nu_m = nu(mach) and slope dM/dnu = M (1 + k M^2)/sqrt(M^2 - 1)).
+    The start is the Taylor series of M(nu) to second order from that state, M'' = M'^2
+    (1/M + 2 k M/(1 + k M^2) - M/(M^2 - 1)): its error, of order M''' dnu^3 (growing as
+    (M^2 - 1)^-2 near M = 1), is below round-off where the step is below 1e-6 min(1, M^2 -
+    1) (as in most of the net's corrector passes, whose Mach numbers move by 1e-9 to 1e-5
+    from the previous pass's: tests/unit/design/test_boattail_net_compiled.py checks it
+    against Newton's own fixed point over M 1.001-50), and Newton's steps follow
+    otherwise, to a step below 1e-9 (the error then about (nu''/(2 nu')) 1e-18, below
+    1e-15 for M >= 1.001; the net's points have nu > 1e-9)."""
+    d, q = nu - nu_m, 1.0 + _K * mach * mach
+    curve = slope * slope * (1.0 / mach + 2.0 * _K * mach / q - mach / (mach * mach - 1.0))
+    dm = -d * (slope + 0.5 * curve * d)
+    m = mach - dm
+    if abs(dm) < 1e-6 * min(1.0, mach * mach - 1.0) and m > 1.0:
+        return m
+    m = 0.5 * (mach + 1.0) if m <= 1.0 else m
     for _ in range(50):
+        b = math.sqrt(m * m - 1.0)  # _prandtl_meyer's expression, sharing b with the slope
+        f = math.sqrt(_G) * math.atan(b / math.sqrt(_G)) - math.atan(b) - nu
+        dm = f * m * (1.0 + _K * m * m) / b
         m_new = m - dm
         m = 0.5 * (m + 1.0) if m_new <= 1.0 else m_new
         if abs(dm) < 1e-9:
             break
-        b = math.sqrt(m * m - 1.0)  # _prandtl_meyer's expression, sharing b with the slope
-        f = math.sqrt(_G) * math.atan(b / math.sqrt(_G)) - math.atan(b) - nu
-        dm = f * m * (1.0 + _K * m * m) / b
     return m
 
 

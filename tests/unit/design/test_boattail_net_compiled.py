@@ -70,3 +70,36 @@ def test_bad_input_is_a_value_error_not_a_net_error() -> None:
         with pytest.raises(ValueError, match="expected M > 1") as err:
             moc.boattail_cp_characteristics(*args)
         assert not isinstance(err.value, moc.NetError)
+
+
+def _fixed_point(nu: float, m: float) -> float:
+    """Newton's method on drag.prandtl_meyer run until M no longer moves (or cycles at
+    round-off): the inverse that the net's Newton converges to."""
+    for _ in range(60):
+        b = np.sqrt(m * m - 1.0)
+        m_new = m - (prandtl_meyer(m) - nu) * m * (1.0 + 0.2 * m * m) / b
+        if m_new == m:
+            break
+        m = m_new
+    return m
+
+
+def test_mach_from_a_neighbour_is_newtons_inverse() -> None:
+    """``_mach_near`` (second-order Taylor start from a neighbouring state, Newton only
+    where that start's step exceeds 1e-6 min(1, M^2 - 1)) against Newton's fixed point,
+    M 1.001 to 50 and steps of 1e-9 to 0.3 in M either way (nu > 1e-9, as in the net):
+    within the fixed point's own round-off, 8 ulp of nu times dM/dnu (the Mach number a
+    rounding of nu moves) plus 4 ulp of M. A flat 1e-6 rule fails it (1.6e-13 at M 1.001)."""
+    eps = np.finfo(float).eps
+    for m0 in np.geomspace(1.001, 50.0, 120):
+        m0 = float(m0)
+        nu0, slope = moc._prandtl_meyer(m0), moc._slope(m0)
+        for step in (1e-9, 1e-7, 9.9e-7 * min(1.0, m0 * m0 - 1.0), 9.9e-7, 1e-4, 1e-2, 0.3):
+            for sign in (1.0, -1.0):
+                nu = nu0 + sign * step / slope
+                if nu <= 1e-9:  # outside the net's flow
+                    continue
+                got = moc._mach_near(nu, m0, nu0, slope)
+                want = _fixed_point(nu, got)
+                tol = 8.0 * eps * nu * moc._slope(want) + 4.0 * eps * want
+                assert abs(got - want) <= tol, (m0, step, sign, got, want)
