@@ -29,8 +29,10 @@ an assumption for a converging element): checked against Van Dyke's second-order
 
 The net is compiled (numba, ``core.jit.jit``): points are rows of preallocated arrays, a
 folded net returns a status code that ``boattail_cp_characteristics`` raises as
-``NetError``; about 0.3 ms per net (3.2 ms in the pure Python it replaced, whose values
-tests/unit/design/test_boattail_net_compiled.py pins to 1e-12). The kernel calls nothing
+``NetError``; about 0.17 ms per net on the Arcas Robin's boattail (3.2 ms in the pure
+Python it replaced, whose values tests/unit/design/test_boattail_net_compiled.py pins to
+1e-12; 0.28 ms before each point's Mach number started from its neighbour's,
+``_mach_near``, with dM/dnu kept per point). The kernel calls nothing
 outside this file, so numba's own per-file cache stamp keeps it honest (the file is not in
 ``core.jit.COMPILED_FILES``: an edit here does not recompile the flight loop).
 """

@@ -94,8 +94,10 @@ def closing_notes(g: VehicleGeometry, mach: Sequence[float], a_ref: float) -> li
         if not isinstance(part, Transition) or part.aft_diameter_m >= part.fore_diameter_m:
             continue
         r1 = 0.5 * part.aft_diameter_m
+        areas = momentum_area_at(g, j, np.asarray(mach, dtype=float), a_ref)  # at once
         thickness = {
-            mc: displacement_radius(r1, momentum_area_at(g, j, mc, a_ref), mc) - r1 for mc in mach
+            mc: displacement_radius(r1, float(a), mc) - r1
+            for mc, a in zip(mach, areas, strict=True)
         }
         top = min(thickness, key=thickness.__getitem__, default=None)
         if top is not None and r1 < (displacement := thickness[top]):

@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import math
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
@@ -87,11 +88,12 @@ def displacement_radius(r: float, momentum_area: float, mach: float) -> float:
     return math.sqrt(r * r + a_star / math.pi)
 
 
-def momentum_area_at(g: VehicleGeometry, j: int, mach: float, a_ref: float) -> float:
+def momentum_area_at(g: VehicleGeometry, j: int, mach: Any, a_ref: float) -> Any:
     """Momentum area (m^2) of the body's layer at the start of body part ``j``: the
     momentum integral at zero pressure gradient, A_theta = D_f/(rho U^2) = C_F S_wet/2,
     with S_wet the nose's and parts' ahead of ``j`` and C_F the turbulent flat plate's of
-    ``drag.skin_friction_coefficient`` at the run length's Reynolds number."""
+    ``drag.skin_friction_coefficient`` at the run length's Reynolds number (``mach`` a
+    float or an array: every Mach number at once, elementwise)."""
     x0 = g.sections()[j][0]
     a = drag.body_wetted_area(g, a_ref, parts=j)
     cf = drag.skin_friction_coefficient(drag.reynolds_number(g, mach, x0), x0, g.roughness_m, mach)

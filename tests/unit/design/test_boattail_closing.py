@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from sixdof.design.boattail_limits import closing_notes
@@ -61,3 +62,13 @@ def test_predict_warns_and_still_gives_a_finite_table() -> None:
         p = predict(_geometry(1e-4), reference_point_m=0.9, mach=(0.5, 2.0), alpha_deg=(0.0,))
     assert any(w.startswith("body[1] (boattail): aft_diameter_m") for w in p.warnings)
     assert all(math.isfinite(v) for v in p.aerodynamics["coefficients"]["cx0"])
+
+
+def test_momentum_area_over_the_grid_at_once_is_the_per_mach_value() -> None:
+    """``momentum_area_at`` on an array of Mach numbers (as ``closing_notes`` calls it, one
+    call for the grid) is its per-Mach float at each, to round-off (1e-15 relative: the
+    same elementwise operations)."""
+    g = _geometry(0.05)
+    at_once = momentum_area_at(g, 1, np.asarray(MACH_GRID), A_REF)
+    for mc, area in zip(MACH_GRID, at_once, strict=True):
+        assert area == pytest.approx(momentum_area_at(g, 1, mc, A_REF), rel=1e-15, abs=0)
