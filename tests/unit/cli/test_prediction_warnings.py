@@ -11,45 +11,18 @@ import subprocess
 import sys
 from pathlib import Path
 
+from tests.unit.design.test_geometry_scenario import SCENARIO
 from typer.testing import CliRunner
 
 from sixdof.cli import app
 
 REPO = Path(__file__).resolve().parents[3]
 
-#: t = 0.05 m fins on a 0.1 m body: t/c = 0.05 / 0.15556 = 0.321 > 0.14 (fin_limits).
-THICK = """
-name = "thick fins"
-[launch]
-elevation_deg = 80.0
-rail_length_m = 3.0
-[vehicle]
-reference_diameter_m = 0.1
-[vehicle.mass]
-initial_kg = 12.0
-propellant_kg = 3.0
-cg_initial_m = 0.9
-cg_burnout_m = 1.0
-inertia_initial_kg_m2 = { xx = 0.02, yy = 2.5, zz = 2.5 }
-[vehicle.motor]
-time_s = [0.0, 0.1, 2.9, 3.0]
-thrust_n = [0.0, 1500.0, 1500.0, 0.0]
-[vehicle.geometry]
-nose = { shape = "von_karman", length_m = 0.4, diameter_m = 0.1 }
-nozzle_exit_diameter_m = 0.05
-[[vehicle.geometry.body]]
-kind = "tube"
-length_m = 1.6
-diameter_m = 0.1
-[[vehicle.geometry.fins]]
-count = 4
-root_chord_m = 0.2
-tip_chord_m = 0.1
-span_m = 0.1
-sweep_m = 0.1
-root_le_station_m = 0.2
-thickness_m = 0.05
-"""
+#: The geometry rocket with t = 0.05 m fins on its 0.1 m body: t/c = 0.05 / 0.15556 = 0.321 > 0.14
+#: (fin_limits).
+THICK = SCENARIO.replace("thickness_m = 0.004", "thickness_m = 0.05")
+assert THICK != SCENARIO
+
 
 PREFIX = "warning: fins[0]: thickness ratio t/c = 0.321 (thickness_m = 0.05 over"
 
