@@ -10,6 +10,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
+from tests.unit.cli.test_cli_aero import GEOMETRY
 from typer.testing import CliRunner
 
 from sixdof.cli import app
@@ -22,7 +23,8 @@ runner = CliRunner()
 
 #: A geometry scenario with a BATES motor and the dry mass from its parts
 #: (docs/scenario.md "BATES motor", "Dry mass from the components").
-DESIGN = """
+DESIGN = (
+    """
 [launch]
 elevation_deg = 85.0
 rail_length_m = 3.0
@@ -45,21 +47,9 @@ time_s = [0.0, 0.05, 2.5, 2.7]
 thrust_n = [0.0, 2500.0, 2300.0, 0.0]
 [vehicle.aerodynamics]
 reference_point_m = 1.0
-[vehicle.geometry]
-nose = { shape = "von_karman", length_m = 0.4, diameter_m = 0.1 }
-[[vehicle.geometry.body]]
-kind = "tube"
-length_m = 1.6
-diameter_m = 0.1
-[[vehicle.geometry.fins]]
-count = 4
-root_chord_m = 0.2
-tip_chord_m = 0.1
-span_m = 0.1
-sweep_m = 0.1
-root_le_station_m = 0.2
-thickness_m = 0.004
 """
+    + GEOMETRY
+)  # the geometry of test_cli_aero's rocket
 
 
 def _one_error_line(args: list[str], out: Path) -> str:
